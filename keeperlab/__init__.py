@@ -1,0 +1,21 @@
+"""keeperlab: goalkeeper reinforcement learning in RoboCup 2D Half Field Offense, without the
+C++ server: a numba simulator of a 1 attacker vs 1 keeper HFO trial, the keepers, and the
+studies of the paper it reproduces."""
+
+from .outcomes import Outcome, outcome_counts, success_rate
+from .rules import TrialRules
+from .simulator import KEEPERS, KeeperAction, Simulation, Trial, simulate
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "KEEPERS",
+    "KeeperAction",
+    "Outcome",
+    "Simulation",
+    "Trial",
+    "TrialRules",
+    "outcome_counts",
+    "simulate",
+    "success_rate",
+]

@@ -1,0 +1,43 @@
+"""Angles and vectors on the pitch. Angles in degrees, as rcssserver and librcsc use them."""
+
+import math
+
+from .jit import kernel
+
+
+@kernel
+def normalize_deg(angle):
+    """Angle folded into (-180, 180] degrees."""
+    while angle > 180.0:
+        angle -= 360.0
+    while angle <= -180.0:
+        angle += 360.0
+    return angle
+
+
+@kernel
+def direction_deg(dx, dy):
+    """Direction of the vector (dx, dy) in degrees, 0 for +x."""
+    return math.degrees(math.atan2(dy, dx))
+
+
+@kernel
+def distance(x0, y0, x1, y1):
+    return math.hypot(x1 - x0, y1 - y0)
+
+
+@kernel
+def unit_deg(angle):
+    """Unit vector of a direction given in degrees."""
+    rad = math.radians(angle)
+    return math.cos(rad), math.sin(rad)
+
+
+@kernel
+def polar_noise(rng, max_radius):
+    """A vector of uniform length in [0, max_radius] and uniform direction (rcssserver noise)."""
+    if max_radius <= 0.0:
+        return 0.0, 0.0
+    r = rng.uniform(0.0, max_radius)
+    theta = rng.uniform(-math.pi, math.pi)
+    return r * math.cos(theta), r * math.sin(theta)

@@ -1,0 +1,138 @@
+"""The keeper's two HFO high-level actions, as HFO gives them to a learning goalie
+(LARG/HFO ``src/agent.cpp``, ``bhv_basic_move.cpp``; librcsc ``Body_Intercept2009``; spec §3.1).
+
+``MOVE`` is HFO's ``Bhv_BasicMove`` (not the goalie's own basic move): tackle when it would
+succeed with probability >= 0.8 while the attacker can kick, intercept when the keeper's reach
+is less than the attacker's + 3 cycles, otherwise go to the formation home (50, 0) and face
+the ball. ``INTERCEPT`` is ``Body_Intercept2009`` with save_recovery. Global frame.
+"""
+
+import math
+
+from ..constants import (
+    FORMATION_GOALIE_HOME_X,
+    FORMATION_GOALIE_HOME_Y,
+    INTERCEPT_MAX_CYCLES,
+    KICKABLE_AREA,
+    MAX_POWER,
+    PENALTY_AREA_HALF_WIDTH,
+    PENALTY_AREA_X,
+    PITCH_HALF_LENGTH,
+    CATCHABLE_REACH,
+)
+from . import commands as cmd
+from .jit import kernel
+from .intercept import reach_cycles
+from .physics import tackle_success_probability
+from .skills import (
+    GO_TO_DIR_THRESHOLD,
+    go_to_point,
+    intercept_at,
+    normal_dash_power,
+    set_command,
+    turn_to_point,
+)
+from .state import ATTACKER, BX, BY, KEEPER, PVX, PVY, PX, PY
+
+MOVE, INTERCEPT = 0, 1
+ACTION_NAMES = ("MOVE", "INTERCEPT")
+
+TACKLE_MIN_PROBABILITY = 0.8  # Bhv_BasicTackle(0.8, ...) in Bhv_BasicMove
+INTERCEPT_MARGIN_CYCLES = 3  # Bhv_BasicMove: intercept if self_min < opp_min + 3
+BLOCK_BALL_DISTANCE = 2.0  # m, Body_Intercept2009 kickable-opponent check
+BLOCK_TOLERANCE = 0.1  # m
+
+
+@kernel
+def in_penalty_area(x, y):
+    """The defended penalty area in the global frame: x >= 36, |y| <= 20.16."""
+    return x >= PENALTY_AREA_X and x <= PITCH_HALF_LENGTH and abs(y) <= PENALTY_AREA_HALF_WIDTH
+
+
+@kernel
+def keeper_control_radius(state):
+    """librcsc's control radius for the goalie: the catchable reach (1.30 m) while the ball is
+    in the penalty area (the last kick is always the attacker's), else the kickable area."""
+    if in_penalty_area(state[BX], state[BY]):
+        return CATCHABLE_REACH
+    return KICKABLE_AREA
+
+
+@kernel
+def attacker_can_kick(state):
+    return math.hypot(state[BX] - state[ATTACKER + PX], state[BY] - state[ATTACKER + PY]) <= KICKABLE_AREA
+
+
+@kernel
+def keeper_self_min(state):
+    return reach_cycles(state, KEEPER, keeper_control_radius(state), INTERCEPT_MAX_CYCLES)
+
+
+@kernel
+def attacker_reach(state):
+    return reach_cycles(state, ATTACKER, KICKABLE_AREA, INTERCEPT_MAX_CYCLES)
+
+
+@kernel
+def try_tackle(state, p, command):
+    """``Bhv_BasicTackle(0.8)``: tackle forward when the attacker can kick the ball and the
+    tackle would succeed with probability >= 0.8."""
+    if attacker_can_kick(state) and tackle_success_probability(state, p) >= TACKLE_MIN_PROBABILITY:
+        set_command(command, cmd.TACKLE, 0.0, 0.0)
+        return True
+    return False
+
+
+@kernel
+def keeper_intercept(state, command):
+    """``Body_Intercept2009`` for the keeper."""
+    keeper_intercept_at(state, keeper_self_min(state), command)
+
+
+@kernel
+def keeper_intercept_at(state, self_min, command):
+    """``Body_Intercept2009`` for the keeper whose reach cycle ``self_min`` is known. With the
+    ball within 2 m of it and kickable by the attacker, and the attacker's next position
+    farther from the goal than the keeper's, the keeper runs at the attacker's next position;
+    otherwise it intercepts the ball."""
+    k = KEEPER
+    ball_d = math.hypot(state[BX] - state[k + PX], state[BY] - state[k + PY])
+    if ball_d < BLOCK_BALL_DISTANCE and attacker_can_kick(state):
+        ax = state[ATTACKER + PX] + state[ATTACKER + PVX]
+        ay = state[ATTACKER + PY] + state[ATTACKER + PVY]
+        mx = state[k + PX] + state[k + PVX]
+        my = state[k + PY] + state[k + PVY]
+        if math.hypot(ax - PITCH_HALF_LENGTH, ay) > math.hypot(mx - PITCH_HALF_LENGTH, my):
+            if go_to_point(state, k, ax, ay, BLOCK_TOLERANCE, MAX_POWER, GO_TO_DIR_THRESHOLD,
+                           False, command):
+                return
+            turn_to_point(state, k, state[BX], state[BY], command)
+            return
+    intercept_at(state, k, keeper_control_radius(state), self_min, command)
+
+
+@kernel
+def keeper_move(state, command):
+    """HFO's ``MOVE`` for the keeper (``Bhv_BasicMove``, spec §3.1)."""
+    k = KEEPER
+    if try_tackle(state, k, command):
+        return
+    self_min = keeper_self_min(state)
+    if self_min <= INTERCEPT_MARGIN_CYCLES or self_min < attacker_reach(state) + INTERCEPT_MARGIN_CYCLES:
+        keeper_intercept_at(state, self_min, command)
+        return
+    ball_d = math.hypot(state[BX] - state[k + PX], state[BY] - state[k + PY])
+    tolerance = max(1.0, 0.1 * ball_d)
+    if not go_to_point(state, k, FORMATION_GOALIE_HOME_X, FORMATION_GOALIE_HOME_Y, tolerance,
+                       normal_dash_power(state, k), GO_TO_DIR_THRESHOLD, False, command):
+        turn_to_point(state, k, state[BX], state[BY], command)
+
+
+@kernel
+def keeper_action_command(state, action, command):
+    """The body command of the keeper's high-level ``action`` (MOVE or INTERCEPT)."""
+    set_command(command, cmd.NONE, 0.0, 0.0)
+    if action == MOVE:
+        keeper_move(state, command)
+    else:
+        keeper_intercept(state, command)

@@ -1,0 +1,141 @@
+"""librcsc body skills shared by the attacker and the keepers: they turn a goal (a point to go
+to, a ball to intercept, an angle to face) into one body command (spec §3.1, §4.4 GoToPoint).
+Global frame, metres, degrees.
+"""
+
+import math
+
+from ..constants import (
+    DASH_POWER_RATE,
+    INERTIA_MOMENT,
+    INTERCEPT_MAX_CYCLES,
+    MAX_MOMENT,
+    MAX_POWER,
+    PLAYER_DECAY,
+    RECOVER_DEC_THR,
+    STAMINA_INC_MAX,
+    STAMINA_MAX,
+)
+from . import commands as cmd
+from .geometry import direction_deg, normalize_deg
+from .intercept import (
+    UNREACHABLE,
+    ball_position_after,
+    ball_rest_position,
+    player_travel_factor,
+    reach_cycles,
+)
+from .jit import kernel
+from .state import BODY, BX, BY, EFFORT, PVX, PVY, PX, PY, RECOVERY, STAMINA
+
+GO_TO_DIR_THRESHOLD = 15.0  # deg, librcsc Body_GoToPoint default angle threshold
+INTERCEPT_TOLERANCE = 0.2  # m, how close Body_Intercept aims at its interception point
+STAMINA_RESERVE = RECOVER_DEC_THR * STAMINA_MAX + 1.0  # stamina kept by safety dash power
+NORMAL_DASH_RATE = 1.7  # Strategy::get_normal_dash_power: min(1.7 x stamina_inc, max power)
+RECOVER_MODE_ENTER = 0.5  # fraction of stamina_max below which the dash power drops [I]
+RECOVER_MODE_DASH = 25.0  # stamina_inc - 25 in recover mode
+
+
+@kernel
+def set_command(command, kind, first, second):
+    command[0] = kind
+    command[1] = first
+    command[2] = second
+
+
+@kernel
+def safety_dash_power(state, p, power):
+    """Limit |power| so that stamina stays above the recovery-decay threshold (librcsc
+    ``StaminaModel::getSafetyDashPower``; a backward dash costs twice its power)."""
+    available = max(0.0, state[p + STAMINA] - STAMINA_RESERVE)
+    if power < 0.0:
+        return -min(-power, 0.5 * available)
+    return min(power, available)
+
+
+@kernel
+def normal_dash_power(state, p):
+    """``Strategy::get_normal_dash_power`` reduced to the 1v1 case [I]: 1.7 x stamina_inc_max x
+    recovery (76.5 when fresh), or stamina_inc - 25 in recover mode (stamina under half)."""
+    inc = STAMINA_INC_MAX * state[p + RECOVERY]
+    if state[p + STAMINA] < RECOVER_MODE_ENTER * STAMINA_MAX:
+        return max(0.0, inc - RECOVER_MODE_DASH)
+    return min(NORMAL_DASH_RATE * inc, MAX_POWER)
+
+
+@kernel
+def turn_moment_for(state, p, angle_error):
+    """The turn moment that rotates the body by ``angle_error`` degrees at the current speed."""
+    speed = math.hypot(state[p + PVX], state[p + PVY])
+    return min(max(angle_error * (1.0 + INERTIA_MOMENT * speed), -MAX_MOMENT), MAX_MOMENT)
+
+
+@kernel
+def turn_to_angle(state, p, angle, command):
+    set_command(command, cmd.TURN, turn_moment_for(state, p, normalize_deg(angle - state[p + BODY])), 0.0)
+
+
+@kernel
+def turn_to_point(state, p, tx, ty, command):
+    turn_to_angle(state, p, direction_deg(tx - state[p + PX], ty - state[p + PY]), command)
+
+
+@kernel
+def inertia_final_point(state, p):
+    f = 1.0 / (1.0 - PLAYER_DECAY)
+    return state[p + PX] + state[p + PVX] * f, state[p + PY] + state[p + PVY] * f
+
+
+@kernel
+def go_to_point(state, p, tx, ty, tolerance, max_power, dir_threshold, back_ok, command):
+    """librcsc ``Body_GoToPoint``: turn when the target direction is off by more than
+    max(dir_threshold, asin(tolerance / distance)), otherwise dash with the power needed to
+    bring the inertia end point onto the target (at most ``max_power``, stamina-limited).
+    With ``back_ok`` a target behind the body is approached by dashing backwards.
+    Returns False, issuing nothing, when the inertia end point is within ``tolerance``.
+    """
+    ix, iy = inertia_final_point(state, p)
+    d = math.hypot(tx - ix, ty - iy)
+    if d < tolerance:
+        return False
+    target_dir = direction_deg(tx - state[p + PX], ty - state[p + PY])
+    error = normalize_deg(target_dir - state[p + BODY])
+    threshold = max(dir_threshold, math.degrees(math.asin(min(1.0, tolerance / d))))
+    sign = 1.0
+    if back_ok and abs(error) > 180.0 - threshold:
+        sign = -1.0
+    elif abs(error) > threshold:
+        turn_to_angle(state, p, target_dir, command)
+        return True
+    needed = d * (1.0 - PLAYER_DECAY) / (state[p + EFFORT] * DASH_POWER_RATE)
+    power = safety_dash_power(state, p, sign * min(max_power, needed))
+    set_command(command, cmd.DASH, power, 0.0)
+    return True
+
+
+@kernel
+def intercept(state, p, radius, command):
+    """librcsc ``Body_Intercept`` (simplified, spec §3.1): go to the earliest point at which the
+    reach model says the ball can be controlled with ``radius``; to the ball's rest point when
+    no such point exists within 100 cycles; just turn to the ball when it will come within
+    reach without dashing. Returns the reach cycle used."""
+    n = reach_cycles(state, p, radius, INTERCEPT_MAX_CYCLES)
+    intercept_at(state, p, radius, n, command)
+    return n
+
+
+@kernel
+def intercept_at(state, p, radius, n, command):
+    """:func:`intercept` with the reach cycle ``n`` already computed."""
+    if n == UNREACHABLE:
+        tx, ty = ball_rest_position(state)
+    else:
+        tx, ty = ball_position_after(state, n)
+    f = player_travel_factor(n)
+    ix = state[p + PX] + state[p + PVX] * f
+    iy = state[p + PY] + state[p + PVY] * f
+    if n != UNREACHABLE and math.hypot(tx - ix, ty - iy) <= radius:
+        turn_to_point(state, p, state[BX], state[BY], command)
+    elif not go_to_point(state, p, tx, ty, INTERCEPT_TOLERANCE, MAX_POWER, GO_TO_DIR_THRESHOLD,
+                         False, command):
+        turn_to_point(state, p, state[BX], state[BY], command)

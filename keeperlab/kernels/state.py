@@ -1,0 +1,58 @@
+"""Layout of the flat ``float64`` state vector that every kernel reads and writes.
+
+A trial's whole state lives in one 1-D array so that it is cheap to copy, compare and hand
+across the numba boundary. Positions and velocities are in the server's **global frame**
+(offense attacks +x, the defended goal is on x = +52.5), in metres and metres per cycle;
+body angles are degrees in (-180, 180], 0 pointing to +x.
+
+Players are blocks of ``PLAYER_FIELDS`` values at offsets ``ATTACKER`` and ``KEEPER``; a field
+of a player is ``state[player + FIELD]``.
+"""
+
+# ball block
+BX, BY, BVX, BVY, BAX, BAY = 0, 1, 2, 3, 4, 5
+
+# offsets of the fields inside a player block
+PX = 0  # m
+PY = 1  # m
+PVX = 2  # m/cycle
+PVY = 3  # m/cycle
+PAX = 4  # m/cycle^2, acceleration accumulated this cycle
+PAY = 5
+BODY = 6  # deg
+STAMINA = 7
+EFFORT = 8
+RECOVERY = 9
+CAPACITY = 10
+FROZEN = 11  # cycles left frozen after a tackle
+CATCH_BAN = 12  # cycles left before the goalie may try another catch
+PLAYER_FIELDS = 13
+
+ATTACKER = 6
+KEEPER = ATTACKER + PLAYER_FIELDS
+
+# referee block (HFORef)
+_REF = KEEPER + PLAYER_FIELDS
+CYCLE = _REF + 0  # cycles since the trial started
+UNTOUCHED = _REF + 1  # cycles since anybody was within kickable distance
+TURNOVER = _REF + 2  # cycles a defender was within kickable distance (HFO's counter)
+PREV_BX = _REF + 3  # ball position at the previous analysis (for OUT_OF_BOUNDS)
+PREV_BY = _REF + 4
+HOLDER = _REF + 5  # 0 nobody, 1 attacker, 2 keeper (last player within kickable distance)
+OUTCOME = _REF + 6  # last outcome code (keeperlab.kernels.referee)
+
+# attacker intention block (a queued Agent2D intention: dribble dashes or a multi-kick shot)
+_INT = _REF + 7
+INTENTION = _INT + 0  # 0 none, 1 dribble / self-pass run, 2 multi-kick shot
+INT_TURNS = _INT + 1  # queued turns
+INT_DASHES = _INT + 2  # queued full-power dashes
+INT_DIR = _INT + 3  # deg, direction of the run
+INT_KICKS = _INT + 4  # kicks left for a multi-kick shot
+INT_TX = _INT + 5  # shot target, m
+INT_TY = _INT + 6
+INT_SPEED = _INT + 7  # m/cycle, shot first speed
+
+STATE_SIZE = _INT + 8
+
+NOBODY, HOLDER_ATTACKER, HOLDER_KEEPER = 0, 1, 2
+NO_INTENTION, INTENTION_RUN, INTENTION_SHOOT = 0, 1, 2

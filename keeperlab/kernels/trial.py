@@ -1,0 +1,94 @@
+"""One simulation cycle and whole trials, entirely in numba (spec §1.4, §2, §8).
+
+A cycle: the attacker and the keeper choose a body command from the start-of-cycle state; the
+commands are applied (attacker first; both read start-of-cycle positions); every object moves;
+collisions are resolved from the end positions; HFO's referee analyses the new state; stamina
+recovers. Three generators keep the streams apart so that strategies can be compared on common
+random numbers: ``placement`` (trial start states, HFORef's placement RNG), ``world`` (server
+noise) and ``policy`` (the keeper's own random choices).
+"""
+
+import numpy as np
+
+from . import commands as cmd
+from . import params as rp
+from .attacker import attacker_command
+from .jit import kernel
+from .keeper_actions import INTERCEPT, MOVE, keeper_action_command
+from .physics import advance, apply_command, recover_stamina, resolve_collisions
+from .referee import IN_GAME, analyse, reset_field
+from .state import ATTACKER, CYCLE, KEEPER, STATE_SIZE
+
+# keeper behaviours a cycle understands: the two HFO actions, and standing still
+BEHAVIOUR_MOVE, BEHAVIOUR_INTERCEPT, BEHAVIOUR_NOOP = MOVE, INTERCEPT, 2
+# keeper policies over a trial: always one behaviour (its code), or a uniform random action
+POLICY_RANDOM = 100
+
+
+@kernel
+def new_state():
+    return np.zeros(STATE_SIZE)
+
+
+@kernel
+def keeper_command(state, behaviour, command):
+    """Body command of the keeper for a behaviour code."""
+    if behaviour == BEHAVIOUR_NOOP:
+        command[0] = cmd.NONE
+    else:
+        keeper_action_command(state, behaviour, command)
+
+
+@kernel
+def step_cycle(state, rules, behaviour, world_rng, commands):
+    """Advance the trial one cycle with the keeper playing ``behaviour``; returns the outcome.
+
+    ``commands`` is a float64[2, 3] scratch buffer that receives the attacker's (row 0) and the
+    keeper's (row 1) body command of this cycle.
+    """
+    noise = rules[rp.NOISE]
+    attacker_command(state, commands[0])
+    keeper_command(state, behaviour, commands[1])
+    apply_command(state, ATTACKER, commands[0], world_rng, noise)
+    apply_command(state, KEEPER, commands[1], world_rng, noise)
+    advance(state, world_rng, noise)
+    resolve_collisions(state)
+    outcome = analyse(state, rules)
+    recover_stamina(state, ATTACKER)
+    recover_stamina(state, KEEPER)
+    return outcome
+
+
+@kernel
+def policy_behaviour(policy, policy_rng):
+    """The keeper behaviour a fixed or random policy plays this cycle."""
+    if policy == POLICY_RANDOM:
+        return MOVE if policy_rng.random() < 0.5 else INTERCEPT
+    return policy
+
+
+@kernel
+def run_trial(state, rules, policy, placement_rng, world_rng, policy_rng, commands):
+    """Reset the field and play one trial to its end; returns (outcome, cycles)."""
+    reset_field(state, rules, placement_rng)
+    outcome = IN_GAME
+    while outcome == IN_GAME:
+        outcome = step_cycle(state, rules, policy_behaviour(policy, policy_rng), world_rng,
+                             commands)
+    return outcome, int(state[CYCLE])
+
+
+@kernel
+def run_trials(rules, policy, episodes, placement_rng, world_rng, policy_rng):
+    """Play ``episodes`` consecutive trials (body angles carry over as in HFO).
+
+    Returns int64 arrays of outcomes and trial lengths in cycles.
+    """
+    state = new_state()
+    commands = np.zeros((2, 3))
+    outcomes = np.zeros(episodes, dtype=np.int64)
+    cycles = np.zeros(episodes, dtype=np.int64)
+    for e in range(episodes):
+        outcomes[e], cycles[e] = run_trial(state, rules, policy, placement_rng, world_rng,
+                                           policy_rng, commands)
+    return outcomes, cycles

@@ -1,0 +1,80 @@
+"""The HFO trial rules a run is played under (``bin/HFO`` options; spec §2).
+
+Every field defaults to HFO's own default, so ``TrialRules()`` is the paper's setting.
+"""
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .kernels import params as rp
+
+
+@dataclass(frozen=True)
+class TrialRules:
+    """Rules of a 1 attacker vs 1 keeper HFO trial.
+
+    Arguments:
+        ball_x_min, ball_x_max: start range of the ball's x as a fraction of the half length
+            (HFO ``--ball-x-min/max``, default 0 and 0.2: x ~ U(0, 10.5) m).
+        ball_y_min, ball_y_max: start range of the ball's y as a fraction of the half width
+            (``--ball-y-min/max``, default -0.8 and 0.8: y ~ U(-27.2, 27.2) m).
+        offense_on_ball: ``--offense-on-ball``; 0 (default) places nobody on the ball, 1 or more
+            puts the attacker 0.1 m behind it.
+        untouched_time: cycles the ball may go untouched (``--untouched-time``, 100).
+        trial_time: cycles a trial may last (``--frames-per-trial``, 1000).
+        noise: rcssserver's actuator and movement noise; False is HFO ``--deterministic``.
+        carry_body_angle: players keep their body angle across trials as the server's
+            ``place()`` does (True); False resets them to their connection angles each trial.
+    """
+
+    ball_x_min: float = 0.0
+    ball_x_max: float = 0.2
+    ball_y_min: float = -0.8
+    ball_y_max: float = 0.8
+    offense_on_ball: int = 0
+    untouched_time: int = 100
+    trial_time: int = 1000
+    noise: bool = True
+    carry_body_angle: bool = True
+
+    def __post_init__(self):
+        for name in ("ball_x_min", "ball_x_max", "ball_y_min", "ball_y_max"):
+            value = getattr(self, name)
+            if not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ValueError(f"{name} must be a finite number, got {value!r}")
+        if not 0.0 <= self.ball_x_min <= self.ball_x_max <= 1.0:
+            raise ValueError(
+                "ball_x_min and ball_x_max must satisfy 0 <= ball_x_min <= ball_x_max <= 1, "
+                f"got {self.ball_x_min!r} and {self.ball_x_max!r}"
+            )
+        if not -1.0 <= self.ball_y_min <= self.ball_y_max <= 1.0:
+            raise ValueError(
+                "ball_y_min and ball_y_max must satisfy -1 <= ball_y_min <= ball_y_max <= 1, "
+                f"got {self.ball_y_min!r} and {self.ball_y_max!r}"
+            )
+        for name, low in (("offense_on_ball", 0), ("untouched_time", 1), ("trial_time", 1)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+                raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+        for name in ("noise", "carry_body_angle"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
+
+    def to_array(self):
+        """The ``float64`` vector the kernels read (layout in :mod:`keeperlab.kernels.params`)."""
+        values = np.zeros(rp.PARAMS_SIZE)
+        values[rp.BALL_X_MIN] = self.ball_x_min
+        values[rp.BALL_X_MAX] = self.ball_x_max
+        values[rp.BALL_Y_MIN] = self.ball_y_min
+        values[rp.BALL_Y_MAX] = self.ball_y_max
+        values[rp.OFFENSE_ON_BALL] = self.offense_on_ball
+        values[rp.UNTOUCHED_TIME] = self.untouched_time
+        values[rp.TRIAL_TIME] = self.trial_time
+        values[rp.NOISE] = 1.0 if self.noise else 0.0
+        values[rp.CARRY_BODY_ANGLE] = 1.0 if self.carry_body_angle else 0.0
+        return values
+
+    def to_dict(self):
+        return asdict(self)

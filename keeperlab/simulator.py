@@ -1,0 +1,204 @@
+"""The simulator's Python API: one trial stepped cycle by cycle, or many trials at once.
+
+Description:
+    One Agent2D attacker (left team, attacking +x) against a lone keeper defending the goal on
+    x = +52.5, with rcssserver physics and HFO's referee, all compiled with numba
+    (:mod:`keeperlab.kernels`). Every agent sees the true state (full state): this simplifies
+    HFO, where players see through noisy, limited vision; the server's actuator and movement
+    noise is kept.
+
+Keeper actions:
+    ``KeeperAction.MOVE`` and ``KeeperAction.INTERCEPT`` are HFO's high-level defense actions
+    (``Bhv_BasicMove`` and ``Body_Intercept``); ``KeeperAction.NOOP`` sends no command.
+
+Starting state:
+    HFO's ``resetField``: ball x ~ U(0, 10.5), y ~ U(-27.2, 27.2) m at rest, the keeper on the
+    goal-line centre, the attacker placed by ``TrialRules.offense_on_ball``.
+
+Episode end:
+    HFO's outcomes :class:`~keeperlab.outcomes.Outcome` (GOAL, CAPTURED_BY_DEFENSE,
+    OUT_OF_BOUNDS, OUT_OF_TIME) as the referee decides them.
+
+Randomness:
+    A seed (an int or a ``numpy.random.SeedSequence``) is split into three generators:
+    ``placement`` draws the start states, ``world`` the server noise and ``policy`` the keeper's
+    own random choices, so that two keepers run with one seed meet the same start states.
+"""
+
+import time
+from dataclasses import dataclass
+from enum import IntEnum
+
+import numpy as np
+
+from .kernels import state as layout
+from .kernels import trial as kt
+from .kernels.referee import reset_field
+from .outcomes import Outcome, outcome_counts, success_rate
+from .rules import TrialRules
+
+
+class KeeperAction(IntEnum):
+    """What the keeper plays in one cycle."""
+
+    MOVE = kt.BEHAVIOUR_MOVE
+    INTERCEPT = kt.BEHAVIOUR_INTERCEPT
+    NOOP = kt.BEHAVIOUR_NOOP
+
+
+# Keepers playing a fixed policy for whole trials, by name: the policy code of the kernels.
+KEEPERS = {
+    "move": int(KeeperAction.MOVE),
+    "intercept": int(KeeperAction.INTERCEPT),
+    "random": kt.POLICY_RANDOM,
+    "noop": int(KeeperAction.NOOP),
+}
+
+
+def generators(seed):
+    """The (placement, world, policy) generators of a seed (int >= 0 or SeedSequence)."""
+    if isinstance(seed, np.random.SeedSequence):
+        sequence = seed
+    elif isinstance(seed, (int, np.integer)) and not isinstance(seed, bool) and seed >= 0:
+        sequence = np.random.SeedSequence(int(seed))
+    else:
+        raise ValueError(f"seed must be a non-negative integer or a SeedSequence, got {seed!r}")
+    return tuple(np.random.default_rng(s) for s in sequence.spawn(3))
+
+
+def _check_rules(rules):
+    if not isinstance(rules, TrialRules):
+        raise ValueError(f"rules must be a TrialRules, got {type(rules).__name__}")
+    return rules
+
+
+def _keeper_policy(keeper):
+    if keeper not in KEEPERS:
+        raise ValueError(f"keeper must be one of {sorted(KEEPERS)}, got {keeper!r}")
+    return KEEPERS[keeper]
+
+
+def _check_count(name, value):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value <= 0:
+        raise ValueError(f"{name} must be a positive integer, got {value!r}")
+    return int(value)
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """Trials of one keeper: outcome codes and lengths (cycles) per trial, in order."""
+
+    keeper: str
+    outcomes: np.ndarray
+    cycles: np.ndarray
+    seconds: float  # wall time of the simulation alone
+
+    @property
+    def episodes(self):
+        return int(self.outcomes.size)
+
+    @property
+    def counts(self):
+        return outcome_counts(self.outcomes)
+
+    @property
+    def success_rate(self):
+        return success_rate(self.outcomes)
+
+    @property
+    def cycles_per_second(self):
+        return float(self.cycles.sum() / self.seconds) if self.seconds > 0 else float("inf")
+
+    def summary(self):
+        """The numbers ``keeperlab simulate --json`` prints."""
+        return {
+            "keeper": self.keeper,
+            "episodes": self.episodes,
+            "outcomes": self.counts,
+            "success_rate": self.success_rate,
+            "mean_cycles": float(self.cycles.mean()),
+            "median_cycles": float(np.median(self.cycles)),
+            "cycles_per_second": self.cycles_per_second,
+        }
+
+
+def warm_up():
+    """Load (or compile) the trial kernels so that timings exclude compilation."""
+    kt.run_trials(TrialRules().to_array(), kt.POLICY_RANDOM, 1, *generators(0))
+
+
+def simulate(keeper="random", episodes=50, seed=0, rules=TrialRules()):
+    """Play ``episodes`` consecutive trials of ``keeper`` (a name in :data:`KEEPERS`)."""
+    policy = _keeper_policy(keeper)
+    episodes = _check_count("episodes", episodes)
+    rules = _check_rules(rules)
+    placement, world, policy_rng = generators(seed)
+    start = time.perf_counter()
+    outcomes, cycles = kt.run_trials(rules.to_array(), policy, episodes, placement, world, policy_rng)
+    seconds = time.perf_counter() - start
+    return Simulation(keeper, outcomes, cycles, seconds)
+
+
+class Trial:
+    """One HFO trial at a time, stepped cycle by cycle with the same kernels as
+    :func:`simulate`.
+
+    >>> trial = Trial(seed=1)
+    >>> while trial.step(KeeperAction.INTERCEPT) is Outcome.IN_GAME:
+    ...     pass
+
+    Positions (:attr:`ball`, :attr:`keeper`, :attr:`attacker`) are global-frame metres.
+    """
+
+    def __init__(self, rules=TrialRules(), seed=0):
+        self.rules = _check_rules(rules)
+        self._rules = rules.to_array()
+        self._placement, self._world, self._policy = generators(seed)
+        self._state = kt.new_state()
+        self._commands = np.zeros((2, 3))
+        self.reset()
+
+    def reset(self):
+        """Start a new trial (HFO's resetField); body angles carry over as in HFO."""
+        reset_field(self._state, self._rules, self._placement)
+        self.outcome = Outcome.IN_GAME
+
+    def step(self, action):
+        """Play one cycle with the keeper doing ``action``; returns the outcome so far."""
+        if self.outcome is not Outcome.IN_GAME:
+            raise RuntimeError("the trial is over: call reset() first")
+        try:
+            action = KeeperAction(action)
+        except ValueError:
+            raise ValueError(
+                f"action must be one of {[a.name for a in KeeperAction]}, got {action!r}"
+            ) from None
+        code = kt.step_cycle(self._state, self._rules, int(action), self._world, self._commands)
+        self.outcome = Outcome(code)
+        return self.outcome
+
+    @property
+    def state(self):
+        """A copy of the full state vector (layout in :mod:`keeperlab.kernels.state`)."""
+        return self._state.copy()
+
+    @property
+    def commands(self):
+        """The attacker's (row 0) and keeper's (row 1) body commands of the last cycle."""
+        return self._commands.copy()
+
+    @property
+    def cycle(self):
+        return int(self._state[layout.CYCLE])
+
+    @property
+    def ball(self):
+        return self._state[[layout.BX, layout.BY]].copy()
+
+    @property
+    def keeper(self):
+        return self._state[[layout.KEEPER + layout.PX, layout.KEEPER + layout.PY]].copy()
+
+    @property
+    def attacker(self):
+        return self._state[[layout.ATTACKER + layout.PX, layout.ATTACKER + layout.PY]].copy()
