@@ -97,7 +97,7 @@ OFFENSE_OFFSETS = (
     (-1, -1), (-1, 1), (1, 1), (1, -1), (0, 2), (0, -2), (-2, -2), (-2, 2), (2, 2), (2, -2),
 )  # HFORef::resetField, shuffled per trial
 PLACEMENT_X_MIN = -0.1  # m, clip of offense placement x
-PLACEMENT_Y_LIMIT = 0.8 * PITCH_HALF_WIDTH  # 27.2 m, clip of offense placement |y|
+PLACEMENT_Y_LIMIT = 27.2  # m, clip of offense placement |y| (0.8 x half width)
 ATTACKER_CONNECT_BODY = 0.0  # deg, left team connects facing +x (player.cpp)
 KEEPER_CONNECT_BODY = 180.0  # deg, right team connects facing -x
 

@@ -1,0 +1,84 @@
+"""Simulator speed: compile time, cycles/s and trials/s per keeper, a 30 x 50 study, and the
+ratio against a pure-Python run of the same kernels (NUMBA_DISABLE_JIT=1).
+
+    python benchmarks/bench_simulator.py [--episodes 1500] [--json]
+
+All numbers come from one run on this machine; compare ratios, not absolute times.
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+WARM = "import time; t = time.perf_counter(); from keeperlab.simulator import warm_up; warm_up(); print(time.perf_counter() - t)"
+PURE = """
+import json, time
+from keeperlab import simulate
+r = simulate("random", episodes={episodes}, seed=1)
+print(json.dumps({{"cycles": int(r.cycles.sum()), "seconds": r.seconds}}))
+"""
+
+
+def compile_seconds():
+    """Import + compile time with an empty numba cache, then with the cache filled."""
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        cold = float(subprocess.run([sys.executable, "-c", WARM], env=env, check=True,
+                                    capture_output=True, text=True).stdout)
+        warm = float(subprocess.run([sys.executable, "-c", WARM], env=env, check=True,
+                                    capture_output=True, text=True).stdout)
+    return cold, warm
+
+
+def pure_python(episodes):
+    env = dict(os.environ, NUMBA_DISABLE_JIT="1")
+    out = subprocess.run([sys.executable, "-c", PURE.format(episodes=episodes)], env=env,
+                         check=True, capture_output=True, text=True).stdout
+    data = json.loads(out)
+    return data["cycles"] / data["seconds"]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=1500)
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+
+    from keeperlab import KEEPERS, simulate
+    from keeperlab.simulator import warm_up
+
+    cold, warm = compile_seconds()
+    warm_up()
+    report = {"compile_seconds_cold_cache": cold, "load_seconds_warm_cache": warm, "keepers": {}}
+    for keeper in sorted(KEEPERS):
+        result = simulate(keeper, episodes=args.episodes, seed=1)
+        report["keepers"][keeper] = {
+            "cycles_per_second": result.cycles_per_second,
+            "trials_per_second": result.episodes / result.seconds,
+            "success_rate": result.success_rate,
+            "mean_cycles": float(result.cycles.mean()),
+        }
+    start = time.perf_counter()
+    for experiment in range(30):
+        simulate("random", episodes=50, seed=experiment)
+    report["study_30x50_random_seconds"] = time.perf_counter() - start
+    python_rate = pure_python(3)
+    report["pure_python_cycles_per_second"] = python_rate
+    report["jit_over_pure_python"] = report["keepers"]["random"]["cycles_per_second"] / python_rate
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return
+    print(f"compile (cold cache) {cold:.1f} s, load (warm cache) {warm:.2f} s")
+    for keeper, row in report["keepers"].items():
+        print(f"{keeper:>10}: {row['cycles_per_second']:>10,.0f} cycles/s "
+              f"{row['trials_per_second']:>8,.0f} trials/s  success {row['success_rate']:.3f}")
+    print(f"30 x 50 study (random keeper): {report['study_30x50_random_seconds']:.2f} s")
+    print(f"pure Python: {python_rate:,.0f} cycles/s; numba is {report['jit_over_pure_python']:,.0f}x faster")
+
+
+if __name__ == "__main__":
+    main()

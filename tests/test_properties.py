@@ -1,0 +1,60 @@
+"""Property tests of the simulator over random start states (hypothesis)."""
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from keeperlab import TrialRules
+from keeperlab import constants as C
+from keeperlab.kernels import state as S
+from keeperlab.kernels import trial as kt
+
+from builders import make_state
+
+coordinate_x = st.floats(0.0, 52.0)
+coordinate_y = st.floats(-33.0, 33.0)
+angle = st.floats(-180.0, 180.0)
+velocity = st.floats(-2.0, 2.0)
+
+BALL_SPEED_BOUND = C.BALL_SPEED_MAX * (1 + C.BALL_RAND) * C.BALL_DECAY + 1e-9
+PLAYER_SPEED_BOUND = C.PLAYER_SPEED_MAX * (1 + C.PLAYER_RAND) * C.PLAYER_DECAY + 1e-9
+
+
+@settings(max_examples=60, deadline=None)
+@given(bx=coordinate_x, by=coordinate_y, bvx=velocity, bvy=velocity, ax=coordinate_x,
+       ay=coordinate_y, a_body=angle, kx=coordinate_x, ky=coordinate_y, k_body=angle,
+       seed=st.integers(0, 2**32 - 1), policy=st.sampled_from([0, 1, kt.POLICY_RANDOM]))
+def test_speeds_capped_positions_finite_and_trials_end(bx, by, bvx, bvy, ax, ay, a_body, kx, ky,
+                                                       k_body, seed, policy):
+    rules = TrialRules(trial_time=300).to_array()
+    state = make_state(ball=(bx, by), ball_vel=(bvx, bvy), attacker=(ax, ay, a_body),
+                       keeper=(kx, ky, k_body))
+    world = np.random.default_rng(seed)
+    policy_rng = np.random.default_rng(seed + 1)
+    commands = np.zeros((2, 3))
+    outcome = kt.IN_GAME
+    cycles = 0
+    while outcome == kt.IN_GAME:
+        outcome = kt.step_cycle(state, rules, kt.policy_behaviour(policy, policy_rng), world,
+                                commands)
+        cycles += 1
+        assert np.all(np.isfinite(state))
+        assert math.hypot(state[S.BVX], state[S.BVY]) <= BALL_SPEED_BOUND
+        for p in (S.ATTACKER, S.KEEPER):
+            assert math.hypot(state[p + S.PVX], state[p + S.PVY]) <= PLAYER_SPEED_BOUND
+            assert 0.0 <= state[p + S.STAMINA] <= C.STAMINA_MAX
+        assert cycles <= 301
+    assert outcome in (1, 2, 3, 4)
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), trial_time=st.integers(1, 200),
+       untouched=st.integers(1, 100))
+def test_whole_trials_end_within_the_frame_limit(seed, trial_time, untouched):
+    rules = TrialRules(trial_time=trial_time, untouched_time=untouched).to_array()
+    generators = [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(3)]
+    outcomes, cycles = kt.run_trials(rules, kt.POLICY_RANDOM, 5, *generators)
+    assert np.all((outcomes >= 1) & (outcomes <= 4))
+    assert np.all((cycles >= 1) & (cycles <= trial_time + 1))
