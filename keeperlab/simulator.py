@@ -33,6 +33,7 @@ import numpy as np
 
 from .kernels import state as layout
 from .kernels import trial as kt
+from .kernels.goalie import N_PATHS
 from .kernels.referee import reset_field
 from .outcomes import Outcome, outcome_counts, success_rate
 from .rules import TrialRules
@@ -44,6 +45,7 @@ class KeeperAction(IntEnum):
     MOVE = kt.BEHAVIOUR_MOVE
     INTERCEPT = kt.BEHAVIOUR_INTERCEPT
     NOOP = kt.BEHAVIOUR_NOOP
+    AGENT2D = kt.BEHAVIOUR_AGENT2D  # the whole Agent2D goalkeeper, not an HFO action
 
 
 # Keepers playing a fixed policy for whole trials, by name: the policy code of the kernels.
@@ -52,6 +54,7 @@ KEEPERS = {
     "intercept": int(KeeperAction.INTERCEPT),
     "random": kt.POLICY_RANDOM,
     "noop": int(KeeperAction.NOOP),
+    "agent2d": int(KeeperAction.AGENT2D),
 }
 
 
@@ -92,6 +95,7 @@ class Simulation:
     outcomes: np.ndarray
     cycles: np.ndarray
     seconds: float  # wall time of the simulation alone
+    decisions: np.ndarray  # Agent2D flowchart paths taken, by PATH_* code (agent2d keeper)
 
     @property
     def episodes(self):
@@ -134,9 +138,10 @@ def simulate(keeper="random", episodes=50, seed=0, rules=TrialRules()):
     rules = _check_rules(rules)
     placement, world, policy_rng = generators(seed)
     start = time.perf_counter()
-    outcomes, cycles = kt.run_trials(rules.to_array(), policy, episodes, placement, world, policy_rng)
+    outcomes, cycles, decisions = kt.run_trials(rules.to_array(), policy, episodes, placement,
+                                                world, policy_rng)
     seconds = time.perf_counter() - start
-    return Simulation(keeper, outcomes, cycles, seconds)
+    return Simulation(keeper, outcomes, cycles, seconds, decisions)
 
 
 class Trial:
@@ -156,6 +161,7 @@ class Trial:
         self._placement, self._world, self._policy = generators(seed)
         self._state = kt.new_state()
         self._commands = np.zeros((2, 3))
+        self._decisions = np.zeros(N_PATHS, dtype=np.int64)
         self.reset()
 
     def reset(self):
@@ -173,7 +179,8 @@ class Trial:
             raise ValueError(
                 f"action must be one of {[a.name for a in KeeperAction]}, got {action!r}"
             ) from None
-        code = kt.step_cycle(self._state, self._rules, int(action), self._world, self._commands)
+        code = kt.step_cycle(self._state, self._rules, int(action), self._world, self._commands,
+                             self._decisions)
         self.outcome = Outcome(code)
         return self.outcome
 

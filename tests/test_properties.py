@@ -25,7 +25,7 @@ PLAYER_SPEED_BOUND = C.PLAYER_SPEED_MAX * (1 + C.PLAYER_RAND) * C.PLAYER_DECAY +
 @settings(max_examples=60, deadline=None)
 @given(bx=coordinate_x, by=coordinate_y, bvx=velocity, bvy=velocity, ax=coordinate_x,
        ay=coordinate_y, a_body=angle, kx=coordinate_x, ky=coordinate_y, k_body=angle,
-       seed=st.integers(0, 2**32 - 1), policy=st.sampled_from([0, 1, kt.POLICY_RANDOM]))
+       seed=st.integers(0, 2**32 - 1), policy=st.sampled_from([0, 1, kt.BEHAVIOUR_AGENT2D, kt.POLICY_RANDOM]))
 def test_speeds_capped_positions_finite_and_trials_end(bx, by, bvx, bvy, ax, ay, a_body, kx, ky,
                                                        k_body, seed, policy):
     rules = TrialRules(trial_time=300).to_array()
@@ -34,11 +34,12 @@ def test_speeds_capped_positions_finite_and_trials_end(bx, by, bvx, bvy, ax, ay,
     world = np.random.default_rng(seed)
     policy_rng = np.random.default_rng(seed + 1)
     commands = np.zeros((2, 3))
+    decisions = np.zeros(16, dtype=np.int64)
     outcome = kt.IN_GAME
     cycles = 0
     while outcome == kt.IN_GAME:
         outcome = kt.step_cycle(state, rules, kt.policy_behaviour(policy, policy_rng), world,
-                                commands)
+                                commands, decisions)
         cycles += 1
         assert np.all(np.isfinite(state))
         assert math.hypot(state[S.BVX], state[S.BVY]) <= BALL_SPEED_BOUND
@@ -55,6 +56,6 @@ def test_speeds_capped_positions_finite_and_trials_end(bx, by, bvx, bvy, ax, ay,
 def test_whole_trials_end_within_the_frame_limit(seed, trial_time, untouched):
     rules = TrialRules(trial_time=trial_time, untouched_time=untouched).to_array()
     generators = [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(3)]
-    outcomes, cycles = kt.run_trials(rules, kt.POLICY_RANDOM, 5, *generators)
+    outcomes, cycles, _ = kt.run_trials(rules, kt.POLICY_RANDOM, 5, *generators)
     assert np.all((outcomes >= 1) & (outcomes <= 4))
     assert np.all((cycles >= 1) & (cycles <= trial_time + 1))

@@ -14,13 +14,15 @@ from . import commands as cmd
 from . import params as rp
 from .attacker import attacker_command
 from .jit import kernel
+from .goalie import N_PATHS, agent2d_goalie_command
 from .keeper_actions import INTERCEPT, MOVE, keeper_action_command
 from .physics import advance, apply_command, recover_stamina, resolve_collisions
 from .referee import IN_GAME, analyse, reset_field
 from .state import ATTACKER, CYCLE, KEEPER, STATE_SIZE
 
-# keeper behaviours a cycle understands: the two HFO actions, and standing still
-BEHAVIOUR_MOVE, BEHAVIOUR_INTERCEPT, BEHAVIOUR_NOOP = MOVE, INTERCEPT, 2
+# keeper behaviours a cycle understands: the two HFO actions, standing still, and the
+# Agent2D goalkeeper
+BEHAVIOUR_MOVE, BEHAVIOUR_INTERCEPT, BEHAVIOUR_NOOP, BEHAVIOUR_AGENT2D = MOVE, INTERCEPT, 2, 3
 # keeper policies over a trial: always one behaviour (its code), or a uniform random action
 POLICY_RANDOM = 100
 
@@ -32,23 +34,30 @@ def new_state():
 
 @kernel
 def keeper_command(state, behaviour, command):
-    """Body command of the keeper for a behaviour code."""
+    """Body command of the keeper for a behaviour code; returns the Agent2D flowchart path
+    taken, or -1 for the other behaviours."""
+    if behaviour == BEHAVIOUR_AGENT2D:
+        return agent2d_goalie_command(state, command)
     if behaviour == BEHAVIOUR_NOOP:
         command[0] = cmd.NONE
     else:
         keeper_action_command(state, behaviour, command)
+    return -1
 
 
 @kernel
-def step_cycle(state, rules, behaviour, world_rng, commands):
+def step_cycle(state, rules, behaviour, world_rng, commands, decisions):
     """Advance the trial one cycle with the keeper playing ``behaviour``; returns the outcome.
 
     ``commands`` is a float64[2, 3] scratch buffer that receives the attacker's (row 0) and the
-    keeper's (row 1) body command of this cycle.
+    keeper's (row 1) body command of this cycle; ``decisions`` (int64[N_PATHS]) counts the
+    Agent2D flowchart paths taken.
     """
     noise = rules[rp.NOISE]
     attacker_command(state, commands[0])
-    keeper_command(state, behaviour, commands[1])
+    path = keeper_command(state, behaviour, commands[1])
+    if path >= 0:
+        decisions[path] += 1
     apply_command(state, ATTACKER, commands[0], world_rng, noise)
     apply_command(state, KEEPER, commands[1], world_rng, noise)
     advance(state, world_rng, noise)
@@ -68,13 +77,13 @@ def policy_behaviour(policy, policy_rng):
 
 
 @kernel
-def run_trial(state, rules, policy, placement_rng, world_rng, policy_rng, commands):
+def run_trial(state, rules, policy, placement_rng, world_rng, policy_rng, commands, decisions):
     """Reset the field and play one trial to its end; returns (outcome, cycles)."""
     reset_field(state, rules, placement_rng)
     outcome = IN_GAME
     while outcome == IN_GAME:
         outcome = step_cycle(state, rules, policy_behaviour(policy, policy_rng), world_rng,
-                             commands)
+                             commands, decisions)
     return outcome, int(state[CYCLE])
 
 
@@ -82,13 +91,15 @@ def run_trial(state, rules, policy, placement_rng, world_rng, policy_rng, comman
 def run_trials(rules, policy, episodes, placement_rng, world_rng, policy_rng):
     """Play ``episodes`` consecutive trials (body angles carry over as in HFO).
 
-    Returns int64 arrays of outcomes and trial lengths in cycles.
+    Returns int64 arrays of outcomes and trial lengths in cycles, and the counts of the
+    Agent2D flowchart paths taken (zeros for other keepers).
     """
     state = new_state()
     commands = np.zeros((2, 3))
+    decisions = np.zeros(N_PATHS, dtype=np.int64)
     outcomes = np.zeros(episodes, dtype=np.int64)
     cycles = np.zeros(episodes, dtype=np.int64)
     for e in range(episodes):
         outcomes[e], cycles[e] = run_trial(state, rules, policy, placement_rng, world_rng,
-                                           policy_rng, commands)
-    return outcomes, cycles
+                                           policy_rng, commands, decisions)
+    return outcomes, cycles, decisions
