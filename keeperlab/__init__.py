@@ -2,14 +2,22 @@
 C++ server: a numba simulator of a 1 attacker vs 1 keeper HFO trial, the keepers, and the
 studies of the paper it reproduces."""
 
+__version__ = "0.1.0"
+
 from .outcomes import Outcome, outcome_counts, success_rate
 from .rules import TrialRules
 from .simulator import KEEPERS, KeeperAction, Simulation, Trial, simulate
-
-__version__ = "0.1.0"
+from .sarsa import Convergence, SarsaKeeper, SarsaParams, evaluate, train
+from .tilecoding import TileCoder
 
 __all__ = [
+    "Convergence",
     "KEEPERS",
+    "SarsaKeeper",
+    "SarsaParams",
+    "TileCoder",
+    "evaluate",
+    "train",
     "KeeperAction",
     "Outcome",
     "Simulation",

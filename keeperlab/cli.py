@@ -4,7 +4,10 @@ import argparse
 import json
 import sys
 
+from .sarsa import Convergence, SarsaKeeper, evaluate, train
 from .simulator import KEEPERS, simulate, warm_up
+
+SARSA = "sarsa"
 
 
 def _positive_int(text):
@@ -39,18 +42,50 @@ def build_parser():
         description="Play N consecutive 1v1 HFO trials and report the outcomes.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    sim.add_argument("--keeper", choices=sorted(KEEPERS), default="random",
+    sim.add_argument("--keeper", choices=sorted(KEEPERS) + [SARSA], default="random",
                      help="the keeper strategy")
+    sim.add_argument("--weights", help="weights file of a trained keeper (--keeper sarsa)")
     sim.add_argument("--episodes", type=_positive_int, default=50, help="trials to play")
     sim.add_argument("--seed", type=_non_negative_int, default=0, help="master seed")
     sim.add_argument("--json", action="store_true", help="print one JSON object")
     sim.set_defaults(run=_simulate)
+
+    tr = commands.add_parser(
+        "train",
+        help="train a Sarsa(lambda) keeper until its 10-episode average converges",
+        description="Train a Sarsa(lambda) keeper with the paper's settings and save it.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    tr.add_argument("--seed", type=_non_negative_int, default=0, help="master seed")
+    tr.add_argument("--out", required=True, help="weights file to write (.npz)")
+    tr.add_argument("--max-episodes", type=_positive_int, default=Convergence().max_episodes,
+                    help="stop after this many episodes even without convergence")
+    tr.add_argument("--json", action="store_true", help="print one JSON object")
+    tr.set_defaults(run=_train)
     return parser
 
 
+def _load_keeper(path):
+    try:
+        return SarsaKeeper.load(path)
+    except ValueError as error:
+        raise SystemExit(f"keeperlab simulate: error: argument --weights: {error}") from None
+
+
 def _simulate(args):
-    warm_up()
-    summary = simulate(args.keeper, args.episodes, args.seed).summary()
+    if args.keeper == SARSA:
+        if not args.weights:
+            raise SystemExit("keeperlab simulate: error: argument --weights is required "
+                             "with --keeper sarsa")
+        keeper = _load_keeper(args.weights)
+        evaluate(keeper, 1, 0)
+        summary = evaluate(keeper, args.episodes, args.seed).summary()
+    else:
+        if args.weights:
+            raise SystemExit("keeperlab simulate: error: argument --weights only goes with "
+                             "--keeper sarsa")
+        warm_up()
+        summary = simulate(args.keeper, args.episodes, args.seed).summary()
     if args.json:
         print(json.dumps(summary))
         return 0
@@ -61,6 +96,25 @@ def _simulate(args):
     print(f"  trial length         mean {summary['mean_cycles']:.1f}, "
           f"median {summary['median_cycles']:.1f} cycles")
     print(f"  speed                {summary['cycles_per_second']:,.0f} cycles/s")
+    return 0
+
+
+def _train(args):
+    window = Convergence().window
+    if args.max_episodes < window:
+        raise SystemExit(f"keeperlab train: error: argument --max-episodes: must be at least "
+                         f"{window}, got {args.max_episodes}")
+    convergence = Convergence(max_episodes=args.max_episodes,
+                              min_episodes=min(Convergence().min_episodes, args.max_episodes))
+    keeper, training = train(seed=args.seed, convergence=convergence)
+    keeper.save(args.out)
+    summary = training.summary()
+    if args.json:
+        print(json.dumps(summary))
+        return 0
+    state = "converged" if training.converged else "did not converge"
+    print(f"trained {training.episodes} episodes ({state}) in {training.seconds:.1f} s; "
+          f"last 10-episode success {training.final_success_rate:.0%}; saved {args.out}")
     return 0
 
 

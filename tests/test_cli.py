@@ -46,3 +46,38 @@ def test_bad_arguments_exit_non_zero_naming_the_argument(args, word):
     run = keeperlab("simulate", *args)
     assert run.returncode != 0
     assert word in run.stderr
+
+
+def test_train_then_simulate_sarsa(tmp_path):
+    weights = tmp_path / "keeper.npz"
+    run = keeperlab("train", "--seed", "1", "--out", str(weights), "--max-episodes", "40",
+                    "--json")
+    assert run.returncode == 0, run.stderr
+    summary = json.loads(run.stdout)
+    for key in ("episodes", "converged", "final_success_rate", "curve", "seconds"):
+        assert key in summary
+    assert summary["episodes"] == 40 and len(summary["curve"]) == 4
+    assert weights.exists()
+    run = keeperlab("simulate", "--keeper", "sarsa", "--weights", str(weights), "--episodes",
+                    "10", "--json")
+    assert run.returncode == 0, run.stderr
+    assert json.loads(run.stdout)["episodes"] == 10
+
+
+def test_simulate_agent2d():
+    run = keeperlab("simulate", "--keeper", "agent2d", "--episodes", "10", "--json")
+    assert run.returncode == 0, run.stderr
+    assert sum(json.loads(run.stdout)["outcomes"].values()) == 10
+
+
+@pytest.mark.parametrize("args,word", [
+    (("simulate", "--keeper", "sarsa"), "--weights"),
+    (("simulate", "--keeper", "sarsa", "--weights", "/nonexistent.npz"), "--weights"),
+    (("simulate", "--keeper", "move", "--weights", "x.npz"), "--weights"),
+    (("train", "--out", "x.npz", "--max-episodes", "5"), "--max-episodes"),
+    (("train",), "--out"),
+])
+def test_bad_sarsa_arguments(args, word):
+    run = keeperlab(*args)
+    assert run.returncode != 0
+    assert word in run.stderr

@@ -1,0 +1,264 @@
+"""Linear Sarsa(lambda) with binary features (Sutton & Barto 2018, §12.7, "Sarsa(lambda) with
+binary features and linear function approximation"), playing the keeper's MOVE / INTERCEPT
+choice on the simulator, episode after episode, entirely in numba.
+
+Q(s, a) = sum of w[a, i] over the active features i of s: the tile features of the six
+normalised variables, or one row of a table indexed by their joint tile code. Per decision:
+
+    z[F(S), A] += 1 (accumulating) or = 1 (replacing)
+    delta = R - Q(S, A)
+    terminal: w += (alpha / m) delta z, end of the episode
+    A' = epsilon-greedy(S'), ties broken at random
+    delta += gamma Q(S', A');  w += (alpha / m) delta z;  z *= gamma lambda
+
+with m the number of active features (HFO's example agents divide alpha by the tilings).
+Traces are kept sparse: those under ``trace_cutoff`` are dropped, as HFO's agents do.
+"""
+
+import numpy as np
+
+from .jit import kernel
+from .observation import N_VARIABLES, observe
+from .referee import GOAL, IN_GAME, reset_field
+from .tiles import active_tiles, joint_index
+from .goalie import N_PATHS
+from .state import CYCLE
+from .trial import new_state, step_cycle
+
+# learner vector layout
+ALPHA, GAMMA, LAMBDA, EPSILON, TRACES, INTERVAL, CUTOFF, REPRESENTATION = range(8)
+LEARNER_SIZE = 8
+REPLACING, ACCUMULATING = 0, 1
+TILES, TABLE = 0, 1
+N_ACTIONS = 2
+TIE_TOLERANCE = 1e-12
+
+
+@kernel
+def features(obs, low, width, offsets, tiles, ranks, radix, representation, out):
+    """Active feature indices of an observation into ``out``; returns how many."""
+    if representation == TABLE:
+        out[0] = joint_index(obs, low, width, offsets, tiles, ranks, radix)
+        return 1
+    active_tiles(obs, low, width, offsets, tiles, out)
+    count = 0
+    for k in range(out.shape[0]):
+        if out[k] >= 0:
+            out[count] = out[k]
+            count += 1
+    return count
+
+
+@kernel
+def q_value(weights, action, active, count):
+    total = 0.0
+    for k in range(count):
+        total += weights[action, active[k]]
+    return total
+
+
+@kernel
+def epsilon_greedy(weights, active, count, epsilon, rng):
+    """A uniformly random action with probability epsilon, else a greedy one, ties broken
+    uniformly at random."""
+    if epsilon > 0.0 and rng.random() < epsilon:
+        return int(rng.integers(0, N_ACTIONS))
+    q0 = q_value(weights, 0, active, count)
+    q1 = q_value(weights, 1, active, count)
+    if abs(q0 - q1) <= TIE_TOLERANCE:
+        return int(rng.integers(0, N_ACTIONS))
+    return 0 if q0 > q1 else 1
+
+
+@kernel
+def reward(outcome):
+    """+1 for a save (captured, out of bounds, out of time), -1 for a goal, 0 in play."""
+    if outcome == IN_GAME:
+        return 0.0
+    return -1.0 if outcome == GOAL else 1.0
+
+
+@kernel
+def new_traces(n_weights):
+    """Sparse traces: ``slot`` (int64[actions x features], -1 where a pair has no trace),
+    ``pair`` and ``value`` (the live traces, ``count[0]`` of them)."""
+    slot = np.full(n_weights, -1, dtype=np.int64)
+    pair = np.zeros(n_weights, dtype=np.int64)
+    value = np.zeros(n_weights)
+    count = np.zeros(1, dtype=np.int64)
+    return slot, pair, value, count
+
+
+@kernel
+def clear_traces(slot, pair, count):
+    for k in range(count[0]):
+        slot[pair[k]] = -1
+    count[0] = 0
+
+
+@kernel
+def mark_traces(slot, pair, value, count, action, active, n_active, n_features, kind):
+    """z[F(S), A] += 1 (accumulating) or = 1 (replacing)."""
+    for k in range(n_active):
+        flat = action * n_features + active[k]
+        s = slot[flat]
+        if s < 0:
+            s = count[0]
+            slot[flat] = s
+            pair[s] = flat
+            value[s] = 0.0
+            count[0] += 1
+        value[s] = value[s] + 1.0 if kind == ACCUMULATING else 1.0
+
+
+@kernel
+def apply_traces(weights_flat, pair, value, count, step):
+    for k in range(count[0]):
+        weights_flat[pair[k]] += step * value[k]
+
+
+@kernel
+def decay_traces(slot, pair, value, count, factor, cutoff):
+    """z *= factor, dropping traces under ``cutoff``."""
+    k = 0
+    while k < count[0]:
+        value[k] *= factor
+        if value[k] < cutoff:
+            last = count[0] - 1
+            slot[pair[k]] = -1
+            if k != last:
+                pair[k] = pair[last]
+                value[k] = value[last]
+                slot[pair[k]] = k
+            count[0] = last
+        else:
+            k += 1
+
+
+@kernel
+def learn_step(weights, traces, action, active, m, r, terminal, next_q, learner):
+    """One Sarsa(lambda) update for the pair (S, A) with features ``active[:m]``, reward
+    ``r`` and, unless ``terminal``, the next pair's value ``next_q`` = Q(S', A')."""
+    slot, pair, value, count = traces
+    n_features = weights.shape[1]
+    mark_traces(slot, pair, value, count, action, active, m, n_features, int(learner[TRACES]))
+    delta = r - q_value(weights, action, active, m)
+    if not terminal:
+        delta += learner[GAMMA] * next_q
+    apply_traces(weights.reshape(-1), pair, value, count, learner[ALPHA] / m * delta)
+    if not terminal:
+        decay_traces(slot, pair, value, count, learner[GAMMA] * learner[LAMBDA], learner[CUTOFF])
+
+
+@kernel
+def play_decision(state, rules, action, interval, world_rng, commands, decisions):
+    """Play ``action`` for up to ``interval`` cycles; returns the outcome."""
+    outcome = IN_GAME
+    for _ in range(interval):
+        outcome = step_cycle(state, rules, action, world_rng, commands, decisions)
+        if outcome != IN_GAME:
+            break
+    return outcome
+
+
+@kernel
+def sarsa_episode(state, rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks,
+                  radix, weights, learner, learn, placement_rng, world_rng, policy_rng,
+                  commands, decisions, traces, obs, active, next_active):
+    """One trial with the Sarsa keeper (learning when ``learn``); returns (outcome, cycles)."""
+    representation = int(learner[REPRESENTATION])
+    clear_traces(traces[0], traces[1], traces[3])
+    epsilon = learner[EPSILON]
+    interval = int(learner[INTERVAL])
+    reset_field(state, rules, placement_rng)
+    observe(state, obs)
+    m = features(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
+                 representation, active)
+    action = epsilon_greedy(weights, active, m, epsilon, policy_rng)
+    outcome = IN_GAME
+    while outcome == IN_GAME:
+        outcome = play_decision(state, rules, action, interval, world_rng, commands, decisions)
+        terminal = outcome != IN_GAME
+        m_next = 0
+        next_action = 0
+        if not terminal:
+            observe(state, obs)
+            m_next = features(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks,
+                              radix, representation, next_active)
+            next_action = epsilon_greedy(weights, next_active, m_next, epsilon, policy_rng)
+        if learn:
+            next_q = 0.0 if terminal else q_value(weights, next_action, next_active, m_next)
+            learn_step(weights, traces, action, active, m, reward(outcome), terminal, next_q,
+                       learner)
+        for k in range(m_next):
+            active[k] = next_active[k]
+        m = m_next
+        action = next_action
+    return outcome, int(state[CYCLE])
+
+
+@kernel
+def _buffers(weights):
+    n_variables = N_VARIABLES
+    return (new_traces(weights.size), np.zeros(n_variables),
+            np.zeros(n_variables * 64, dtype=np.int64), np.zeros(n_variables * 64, dtype=np.int64))
+
+
+@kernel
+def sarsa_run(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix, weights,
+              learner, episodes, learn, placement_rng, world_rng, policy_rng):
+    """``episodes`` consecutive trials of the Sarsa keeper (``weights`` updated in place when
+    ``learn``); returns outcomes and trial lengths."""
+    state = new_state()
+    commands = np.zeros((2, 3))
+    decisions = np.zeros(N_PATHS, dtype=np.int64)
+    traces, obs, active, next_active = _buffers(weights)
+    outcomes = np.zeros(episodes, dtype=np.int64)
+    cycles = np.zeros(episodes, dtype=np.int64)
+    for e in range(episodes):
+        outcomes[e], cycles[e] = sarsa_episode(
+            state, rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
+            weights, learner, learn, placement_rng, world_rng, policy_rng, commands, decisions,
+            traces, obs, active, next_active)
+    return outcomes, cycles
+
+
+@kernel
+def sarsa_train(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
+                weights, learner, max_episodes, window, tolerance, patience, min_episodes,
+                placement_rng, world_rng, policy_rng):
+    """Train until convergence: after every ``window`` episodes the window's success rate is
+    appended to the curve; the run has converged once the cumulative mean of the curve moved
+    by less than ``tolerance`` at each of the last ``patience`` windows and at least
+    ``min_episodes`` were played. Returns (outcomes, cycles, curve, episodes, converged)."""
+    state = new_state()
+    commands = np.zeros((2, 3))
+    decisions = np.zeros(N_PATHS, dtype=np.int64)
+    traces, obs, active, next_active = _buffers(weights)
+    outcomes = np.zeros(max_episodes, dtype=np.int64)
+    cycles = np.zeros(max_episodes, dtype=np.int64)
+    curve = np.zeros(max_episodes // window)
+    saves = 0
+    cumulative = 0.0
+    calm = 0
+    converged = False
+    played = 0
+    for e in range(max_episodes):
+        outcomes[e], cycles[e] = sarsa_episode(
+            state, rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
+            weights, learner, True, placement_rng, world_rng, policy_rng, commands, decisions,
+            traces, obs, active, next_active)
+        played = e + 1
+        if outcomes[e] != GOAL:
+            saves += 1
+        if played % window == 0:
+            k = played // window - 1
+            curve[k] = saves / window
+            saves = 0
+            previous = cumulative
+            cumulative = (cumulative * k + curve[k]) / (k + 1)
+            calm = calm + 1 if k > 0 and abs(cumulative - previous) < tolerance else 0
+            if calm >= patience and played >= min_episodes:
+                converged = True
+                break
+    return outcomes[:played], cycles[:played], curve[: played // window], played, converged

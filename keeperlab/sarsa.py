@@ -1,0 +1,227 @@
+"""The learned keeper: linear Sarsa(lambda) over tile-coded state variables (paper §IV).
+
+    keeper, training = train(seed=1)             # until the 10-episode average converges
+    keeper.save("keeper.npz"); keeper = SarsaKeeper.load("keeper.npz")
+    result = evaluate(keeper, episodes=50, seed=2)   # greedy, learning off
+
+Learning runs entirely in numba (:mod:`keeperlab.kernels.sarsa`) on the same simulator as
+every other keeper, so a trained keeper meets the same start states as the others under the
+same seed.
+"""
+
+import json
+import math
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from .kernels import sarsa as ks
+from .rules import TrialRules
+from .simulator import Simulation, generators
+from .tilecoding import TileCoder
+
+TRACE_KINDS = {"replacing": ks.REPLACING, "accumulating": ks.ACCUMULATING}
+REPRESENTATIONS = {"tiles": ks.TILES, "table": ks.TABLE}
+
+
+def _unit_interval(name, value):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= 1.0:
+        raise ValueError(f"{name} must be a number in [0, 1], got {value!r}")
+
+
+@dataclass(frozen=True)
+class SarsaParams:
+    """Sarsa(lambda) settings.
+
+    Arguments:
+        alpha: step size (paper: 0.1), divided by the number of active features.
+        gamma: discount per decision (paper: 0.9).
+        lam: trace decay lambda (not in the paper; 0.9 as the HFO Sarsa work it cites).
+        epsilon: exploration rate while training (not in the paper; 0.1, likewise).
+        traces: "replacing" or "accumulating".
+        decision_interval: cycles each chosen action is played (1: a decision every cycle).
+        trace_cutoff: traces below this are dropped (HFO's agents: 0.01).
+        representation: "tiles" (a weight per tile and action) or "table" (a weight per joint
+            tile code of all six variables and action).
+    """
+
+    alpha: float = 0.1
+    gamma: float = 0.9
+    lam: float = 0.9
+    epsilon: float = 0.1
+    traces: str = "replacing"
+    decision_interval: int = 1
+    trace_cutoff: float = 0.01
+    representation: str = "tiles"
+
+    def __post_init__(self):
+        if isinstance(self.alpha, bool) or not isinstance(self.alpha, (int, float)) or not (
+            0.0 < self.alpha <= 1.0
+        ):
+            raise ValueError(f"alpha must be a number in (0, 1], got {self.alpha!r}")
+        for name in ("gamma", "lam", "epsilon", "trace_cutoff"):
+            _unit_interval(name, getattr(self, name))
+        if self.traces not in TRACE_KINDS:
+            raise ValueError(f"traces must be one of {sorted(TRACE_KINDS)}, got {self.traces!r}")
+        if self.representation not in REPRESENTATIONS:
+            raise ValueError(
+                f"representation must be one of {sorted(REPRESENTATIONS)}, "
+                f"got {self.representation!r}"
+            )
+        interval = self.decision_interval
+        if isinstance(interval, bool) or not isinstance(interval, (int, np.integer)) or interval < 1:
+            raise ValueError(f"decision_interval must be an integer >= 1, got {interval!r}")
+
+    def to_array(self, epsilon=None):
+        learner = np.zeros(ks.LEARNER_SIZE)
+        learner[ks.ALPHA] = self.alpha
+        learner[ks.GAMMA] = self.gamma
+        learner[ks.LAMBDA] = self.lam
+        learner[ks.EPSILON] = self.epsilon if epsilon is None else epsilon
+        learner[ks.TRACES] = TRACE_KINDS[self.traces]
+        learner[ks.INTERVAL] = self.decision_interval
+        learner[ks.CUTOFF] = self.trace_cutoff
+        learner[ks.REPRESENTATION] = REPRESENTATIONS[self.representation]
+        return learner
+
+
+@dataclass(frozen=True)
+class Convergence:
+    """The paper's stopping criterion made precise: the curve is the success rate of each
+    window of ``window`` episodes; training stops once the cumulative mean of the curve moved
+    by less than ``tolerance`` at each of the last ``patience`` windows, after at least
+    ``min_episodes``, or after ``max_episodes`` (then ``converged`` is False)."""
+
+    window: int = 10
+    tolerance: float = 0.002
+    patience: int = 20
+    min_episodes: int = 200
+    max_episodes: int = 5000
+
+    def __post_init__(self):
+        for name in ("window", "patience", "min_episodes", "max_episodes"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+                raise ValueError(f"{name} must be a positive integer, got {value!r}")
+        if self.max_episodes < self.window:
+            raise ValueError(
+                f"max_episodes must be at least window ({self.window}), got {self.max_episodes}"
+            )
+        if not isinstance(self.tolerance, (int, float)) or not (
+            math.isfinite(self.tolerance) and self.tolerance > 0
+        ):
+            raise ValueError(f"tolerance must be a positive number, got {self.tolerance!r}")
+
+
+@dataclass(eq=False)
+class SarsaKeeper:
+    """A Sarsa keeper: its tile coder, its settings and its weights (float64[2, features])."""
+
+    coder: TileCoder = field(default_factory=TileCoder.paper)
+    params: SarsaParams = field(default_factory=SarsaParams)
+    weights: np.ndarray = None
+
+    def __post_init__(self):
+        size = self.n_weights_per_action()
+        if self.weights is None:
+            self.weights = np.zeros((2, size))
+        self.weights = np.asarray(self.weights, dtype=float)
+        if self.weights.shape != (2, size):
+            raise ValueError(f"weights must have shape (2, {size}), got {self.weights.shape}")
+        if not np.all(np.isfinite(self.weights)):
+            raise ValueError("weights must be finite")
+
+    def n_weights_per_action(self):
+        if self.params.representation == "table":
+            self.coder.require_joint_table()
+            return self.coder.n_joint_states
+        return self.coder.n_features
+
+    def kernel_args(self):
+        low, width, offsets, ranks, radix = self.coder.arrays()
+        return low, width, offsets, self.coder.tiles, ranks, radix
+
+    def save(self, path):
+        """Write weights and settings to ``path`` (.npz), atomically."""
+        path = Path(path)
+        meta = {"keeperlab": __version__, "coder": self.coder.to_dict(),
+                "params": asdict(self.params)}
+        temporary = path.with_name(path.name + ".tmp")
+        with open(temporary, "wb") as handle:
+            np.savez(handle, weights=self.weights, meta=json.dumps(meta))
+        temporary.replace(path)
+
+    @classmethod
+    def load(cls, path):
+        """Read a keeper written by :meth:`save`."""
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                weights = data["weights"]
+                meta = json.loads(str(data["meta"]))
+            coder = TileCoder(**meta["coder"])
+            params = SarsaParams(**meta["params"])
+        except (OSError, KeyError, ValueError, TypeError) as error:
+            raise ValueError(f"weights file {str(path)!r} is not a keeperlab Sarsa keeper: "
+                             f"{error}") from None
+        return cls(coder=coder, params=params, weights=weights)
+
+
+@dataclass(frozen=True)
+class Training:
+    """What a training run returns besides the keeper."""
+
+    episodes: int
+    converged: bool
+    curve: np.ndarray  # success rate of each window of Convergence.window episodes
+    outcomes: np.ndarray
+    seconds: float
+
+    @property
+    def final_success_rate(self):
+        return float(self.curve[-1]) if self.curve.size else float("nan")
+
+    def summary(self):
+        return {"episodes": self.episodes, "converged": self.converged,
+                "final_success_rate": self.final_success_rate, "curve": self.curve.tolist(),
+                "seconds": self.seconds}
+
+
+def train(seed=0, params=SarsaParams(), coder=None, convergence=Convergence(),
+          rules=TrialRules()):
+    """Train a fresh Sarsa keeper until :class:`Convergence` says stop."""
+    if not isinstance(params, SarsaParams):
+        raise ValueError(f"params must be a SarsaParams, got {type(params).__name__}")
+    if not isinstance(convergence, Convergence):
+        raise ValueError(f"convergence must be a Convergence, got {type(convergence).__name__}")
+    if not isinstance(rules, TrialRules):
+        raise ValueError(f"rules must be a TrialRules, got {type(rules).__name__}")
+    keeper = SarsaKeeper(coder=coder or TileCoder.paper(), params=params)
+    c = convergence
+    start = time.perf_counter()
+    outcomes, _, curve, episodes, converged = ks.sarsa_train(
+        rules.to_array(), *keeper.kernel_args(), keeper.weights, params.to_array(),
+        c.max_episodes, c.window, float(c.tolerance), c.patience, c.min_episodes,
+        *generators(seed))
+    seconds = time.perf_counter() - start
+    return keeper, Training(int(episodes), bool(converged), curve, outcomes, seconds)
+
+
+def evaluate(keeper, episodes=50, seed=0, rules=TrialRules(), learn=False, epsilon=0.0):
+    """Play ``episodes`` trials with ``keeper``: greedy (``epsilon`` 0) and not learning by
+    default. With ``learn`` the keeper's weights keep changing, in place."""
+    if not isinstance(keeper, SarsaKeeper):
+        raise ValueError(f"keeper must be a SarsaKeeper, got {type(keeper).__name__}")
+    if isinstance(episodes, bool) or not isinstance(episodes, (int, np.integer)) or episodes <= 0:
+        raise ValueError(f"episodes must be a positive integer, got {episodes!r}")
+    _unit_interval("epsilon", epsilon)
+    if not isinstance(rules, TrialRules):
+        raise ValueError(f"rules must be a TrialRules, got {type(rules).__name__}")
+    start = time.perf_counter()
+    outcomes, cycles = ks.sarsa_run(rules.to_array(), *keeper.kernel_args(), keeper.weights,
+                                    keeper.params.to_array(epsilon), int(episodes), bool(learn),
+                                    *generators(seed))
+    seconds = time.perf_counter() - start
+    return Simulation("sarsa", outcomes, cycles, seconds, np.zeros(0, dtype=np.int64))

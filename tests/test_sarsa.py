@@ -1,0 +1,144 @@
+"""Sarsa(lambda): one update computed by hand on a tiny chain for both trace kinds, learning
+on a toy task, training and evaluation plumbing, and the keeper file."""
+
+import numpy as np
+import pytest
+
+from keeperlab import Convergence, SarsaKeeper, SarsaParams, TileCoder, evaluate, train
+from keeperlab.kernels import sarsa as ks
+
+
+def learner(kind, alpha=0.5, gamma=0.9, lam=0.8):
+    return SarsaParams(alpha=alpha, gamma=gamma, lam=lam,
+                       traces="accumulating" if kind == ks.ACCUMULATING else "replacing"
+                       ).to_array()
+
+
+def run_chain(kind, visits):
+    """A chain s0 -> s1 -> s0 -> terminal with one feature per state (s0: 0, s1: 1), always
+    action 0, reward 1 at the end; returns the weights after the episode."""
+    weights = np.zeros((2, 2))
+    traces = ks.new_traces(weights.size)
+    params = learner(kind)
+    states = visits
+    for k, s in enumerate(states):
+        terminal = k == len(states) - 1
+        active = np.array([s], dtype=np.int64)
+        next_q = 0.0 if terminal else weights[0, states[k + 1]]
+        ks.learn_step(weights, traces, 0, active, 1, 1.0 if terminal else 0.0, terminal, next_q,
+                      params)
+    return weights
+
+
+def test_one_episode_by_hand_accumulating():
+    # steps: (s0, r0) (s1, r0) (s0, r1, terminal); alpha .5, gamma .9, lambda .8; w starts 0.
+    # Step 1 and 2 have delta 0. Step 3: z(s0) = 0.72 * 0.72... computed below.
+    w = run_chain(ks.ACCUMULATING, [0, 1, 0])
+    # traces before step 3: z0 = 1 * (0.72)^2 + 1 = 1.5184, z1 = 1 * 0.72 = 0.72
+    # delta = 1 - 0 = 1, w += 0.5 * delta * z
+    assert w[0, 0] == pytest.approx(0.5 * 1.5184)
+    assert w[0, 1] == pytest.approx(0.5 * 0.72)
+    assert np.all(w[1] == 0.0)
+
+
+def test_one_episode_by_hand_replacing():
+    w = run_chain(ks.REPLACING, [0, 1, 0])
+    # replacing resets z0 to 1 at the revisit: z0 = 1, z1 = 0.72
+    assert w[0, 0] == pytest.approx(0.5)
+    assert w[0, 1] == pytest.approx(0.5 * 0.72)
+
+
+def test_step_size_is_divided_by_active_features():
+    weights = np.zeros((2, 4))
+    traces = ks.new_traces(weights.size)
+    active = np.array([0, 3], dtype=np.int64)
+    ks.learn_step(weights, traces, 1, active, 2, -1.0, True, 0.0, learner(ks.REPLACING))
+    assert weights[1].tolist() == [-0.25, 0.0, 0.0, -0.25]
+
+
+def test_trace_cutoff_drops_small_traces():
+    slot, pair, value, count = ks.new_traces(4)
+    ks.mark_traces(slot, pair, value, count, 0, np.array([1], dtype=np.int64), 1, 2,
+                   ks.REPLACING)
+    ks.decay_traces(slot, pair, value, count, 0.5, 0.01)
+    assert count[0] == 1 and value[0] == 0.5
+    for _ in range(6):
+        ks.decay_traces(slot, pair, value, count, 0.5, 0.01)
+    assert count[0] == 0 and slot[1] == -1
+
+
+def test_learns_the_better_action_on_a_toy_task():
+    """One state, two actions: action 1 ends with +1, action 0 with -1."""
+    rng = np.random.default_rng(0)
+    weights = np.zeros((2, 1))
+    traces = ks.new_traces(weights.size)
+    params = SarsaParams(alpha=0.1, epsilon=0.2).to_array()
+    active = np.zeros(1, dtype=np.int64)
+    for _ in range(200):
+        ks.clear_traces(traces[0], traces[1], traces[3])
+        action = ks.epsilon_greedy(weights, active, 1, 0.2, rng)
+        ks.learn_step(weights, traces, action, active, 1, 1.0 if action == 1 else -1.0, True,
+                      0.0, params)
+    assert ks.epsilon_greedy(weights, active, 1, 0.0, rng) == 1
+    assert weights[1, 0] > 0.5 > -0.5 > weights[0, 0]
+
+
+def test_greedy_ties_are_broken_at_random():
+    rng = np.random.default_rng(1)
+    weights = np.zeros((2, 1))
+    active = np.zeros(1, dtype=np.int64)
+    picks = [ks.epsilon_greedy(weights, active, 1, 0.0, rng) for _ in range(200)]
+    assert 60 < sum(picks) < 140
+
+
+def test_rewards():
+    assert [ks.reward(o) for o in range(5)] == [0.0, -1.0, 1.0, 1.0, 1.0]
+
+
+@pytest.mark.parametrize("representation", ["tiles", "table"])
+def test_training_runs_and_reproduces(representation, tmp_path):
+    params = SarsaParams(representation=representation)
+    conv = Convergence(max_episodes=60, min_episodes=20, patience=2)
+    keeper, training = train(seed=3, params=params, convergence=conv)
+    again, training_again = train(seed=3, params=params, convergence=conv)
+    np.testing.assert_array_equal(keeper.weights, again.weights)
+    np.testing.assert_array_equal(training.curve, training_again.curve)
+    assert 20 <= training.episodes <= 60 and training.curve.size == training.episodes // 10
+    assert np.any(keeper.weights != 0.0)
+    path = tmp_path / "keeper.npz"
+    keeper.save(path)
+    loaded = SarsaKeeper.load(path)
+    np.testing.assert_array_equal(loaded.weights, keeper.weights)
+    assert loaded.params == keeper.params
+    before = loaded.weights.copy()
+    a = evaluate(loaded, episodes=10, seed=5)
+    b = evaluate(loaded, episodes=10, seed=5)
+    np.testing.assert_array_equal(a.outcomes, b.outcomes)
+    np.testing.assert_array_equal(loaded.weights, before)  # learning off by default
+    evaluate(loaded, episodes=5, seed=5, learn=True)
+    assert not np.array_equal(loaded.weights, before)
+
+
+def test_unconverged_training_says_so():
+    _, training = train(seed=0, convergence=Convergence(max_episodes=30, min_episodes=30))
+    assert training.episodes == 30 and not training.converged
+
+
+@pytest.mark.parametrize("bad", [dict(alpha=0.0), dict(alpha=2.0), dict(gamma=1.5),
+                                 dict(lam=-0.1), dict(epsilon=1.1), dict(traces="dutch"),
+                                 dict(decision_interval=0), dict(representation="net")])
+def test_bad_params_name_the_parameter(bad):
+    with pytest.raises(ValueError, match=next(iter(bad))):
+        SarsaParams(**bad)
+
+
+def test_unreadable_weights_file(tmp_path):
+    path = tmp_path / "junk.npz"
+    path.write_bytes(b"not a keeper")
+    with pytest.raises(ValueError, match="junk.npz"):
+        SarsaKeeper.load(path)
+
+
+def test_weights_shape_is_checked():
+    with pytest.raises(ValueError, match="weights"):
+        SarsaKeeper(coder=TileCoder.paper(), weights=np.zeros((2, 3)))
