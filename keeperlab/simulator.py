@@ -209,3 +209,14 @@ class Trial:
     @property
     def attacker(self):
         return self._state[[layout.ATTACKER + layout.PX, layout.ATTACKER + layout.PY]].copy()
+
+
+def record_trial(action=KeeperAction.MOVE, seed=0, rules=TrialRules()):
+    """Play one trial with the keeper doing ``action`` every cycle; returns the list of
+    states (the start state first) and the outcome."""
+    trial = Trial(rules, seed)
+    states = [trial.state]
+    while trial.step(action) is Outcome.IN_GAME:
+        states.append(trial.state)
+    states.append(trial.state)
+    return states, trial.outcome

@@ -1,0 +1,225 @@
+"""The paper's studies (§V): experiments of N episodes, each strategy in every experiment
+meeting the same trial start states (common random numbers), as tidy tables.
+
+Seeds: experiment i evaluates every strategy with ``SeedSequence(master_seed, spawn_key=(i, 0))``
+and trains its Sarsa keeper with ``SeedSequence(master_seed, spawn_key=(i, 1))``; so any
+experiment can be rerun on its own, in any order, on any worker, with identical numbers.
+
+Study II trains **one keeper per experiment** by default, so the spread over experiments
+includes the learner's variance (``StudySettings.trainings`` caps the number of trainings;
+experiment i then uses keeper i mod trainings, as the high-power reruns do).
+"""
+
+import time
+from concurrent.futures import Executor
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .outcomes import TERMINAL_OUTCOMES
+from .rules import TrialRules
+from .sarsa import Convergence, SarsaParams, evaluate, train
+from .simulator import KEEPERS, simulate
+from .store import write_with_provenance
+
+SARSA = "sarsa"
+STRATEGIES = ("agent2d", "random", SARSA, "move", "intercept")
+OUTCOME_COLUMNS = tuple(o.name for o in TERMINAL_OUTCOMES)
+
+
+@dataclass(frozen=True)
+class StudySettings:
+    """One study: which strategies, how many experiments of how many episodes, the seeds.
+
+    Arguments:
+        strategies: keeper names (:data:`keeperlab.KEEPERS`) and/or ``"sarsa"``.
+        experiments: paired experiments (paper: 30).
+        episodes: trials per experiment (paper: 50).
+        master_seed: the one seed every other seed derives from.
+        trainings: Sarsa keepers to train; None trains one per experiment.
+        sarsa, convergence: the learner's settings and stopping rule.
+        rules: the HFO trial rules.
+    """
+
+    strategies: tuple = ("agent2d", "random")
+    experiments: int = 30
+    episodes: int = 50
+    master_seed: int = 0
+    trainings: int | None = None
+    sarsa: SarsaParams = field(default_factory=SarsaParams)
+    convergence: Convergence = field(default_factory=Convergence)
+    rules: TrialRules = field(default_factory=TrialRules)
+
+    def __post_init__(self):
+        strategies = tuple(self.strategies)
+        object.__setattr__(self, "strategies", strategies)
+        known = set(KEEPERS) | {SARSA}
+        unknown = [s for s in strategies if s not in known]
+        if not strategies or unknown or len(set(strategies)) != len(strategies):
+            raise ValueError(f"strategies must be distinct names from {sorted(known)}, "
+                             f"got {list(strategies)}")
+        for name in ("experiments", "episodes"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+                raise ValueError(f"{name} must be a positive integer, got {value!r}")
+        seed = self.master_seed
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise ValueError(f"master_seed must be a non-negative integer, got {seed!r}")
+        t = self.trainings
+        if t is not None and (isinstance(t, bool) or not isinstance(t, (int, np.integer)) or t < 1):
+            raise ValueError(f"trainings must be None or a positive integer, got {t!r}")
+
+    @property
+    def n_trainings(self):
+        if SARSA not in self.strategies:
+            return 0
+        return self.experiments if self.trainings is None else min(self.trainings, self.experiments)
+
+    def evaluation_seed(self, experiment):
+        return np.random.SeedSequence(self.master_seed, spawn_key=(experiment, 0))
+
+    def training_seed(self, training):
+        return np.random.SeedSequence(self.master_seed, spawn_key=(training, 1))
+
+    def to_dict(self):
+        return {"strategies": list(self.strategies), "experiments": self.experiments,
+                "episodes": self.episodes, "master_seed": self.master_seed,
+                "trainings": self.trainings, "sarsa": self.sarsa.__dict__,
+                "convergence": self.convergence.__dict__, "rules": self.rules.to_dict()}
+
+
+@dataclass(frozen=True)
+class StudyResult:
+    """Tidy results: ``table`` has one row per experiment and strategy (outcome counts,
+    ``successes``, ``success_rate``); ``curves`` one row per training and window;
+    ``trainings`` one row per training; ``decisions`` the Agent2D flowchart paths taken."""
+
+    settings: StudySettings
+    table: pd.DataFrame
+    curves: pd.DataFrame
+    trainings: pd.DataFrame
+    decisions: pd.DataFrame
+
+    def successes(self, strategy):
+        """Successes per experiment of one strategy, in experiment order."""
+        rows = self.table[self.table.strategy == strategy].sort_values("experiment")
+        if rows.empty:
+            raise ValueError(f"strategy {strategy!r} is not in this study "
+                             f"({list(self.settings.strategies)})")
+        return rows.successes.to_numpy()
+
+
+def _row(experiment, strategy, result):
+    counts = result.counts
+    row = {"experiment": experiment, "strategy": strategy, **counts}
+    row["successes"] = result.episodes - counts["GOAL"]
+    row["episodes"] = result.episodes
+    row["success_rate"] = row["successes"] / result.episodes
+    row["mean_cycles"] = float(result.cycles.mean())
+    return row
+
+
+def train_one(settings, training):
+    """Train keeper number ``training`` of a study; returns (keeper, Training)."""
+    return train(seed=settings.training_seed(training), params=settings.sarsa,
+                 convergence=settings.convergence, rules=settings.rules)
+
+
+def run_experiment(settings, experiment, keeper=None):
+    """Rows of one experiment for every strategy, plus the Agent2D path counts."""
+    rows = []
+    decisions = None
+    for strategy in settings.strategies:
+        seed = settings.evaluation_seed(experiment)
+        if strategy == SARSA:
+            if keeper is None:
+                raise ValueError("a study with 'sarsa' needs a trained keeper per experiment")
+            result = evaluate(keeper, settings.episodes, seed, settings.rules)
+        else:
+            result = simulate(strategy, settings.episodes, seed, settings.rules)
+            if strategy == "agent2d":
+                decisions = result.decisions
+        rows.append(_row(experiment, strategy, result))
+    return rows, decisions
+
+
+def _train_job(args):
+    settings, training = args
+    return train_one(settings, training)
+
+
+def _experiment_job(args):
+    settings, experiment, keeper = args
+    return run_experiment(settings, experiment, keeper)
+
+
+def _map(executor, function, jobs):
+    if executor is None:
+        return [function(job) for job in jobs]
+    if not isinstance(executor, Executor):
+        raise ValueError(f"executor must be a concurrent.futures.Executor or None, "
+                         f"got {type(executor).__name__}")
+    return list(executor.map(function, jobs))
+
+
+def run_study(settings, executor=None):
+    """Train the Sarsa keepers (if any), then run every experiment; the result does not
+    depend on the executor or its number of workers."""
+    if not isinstance(settings, StudySettings):
+        raise ValueError(f"settings must be a StudySettings, got {type(settings).__name__}")
+    trained = _map(executor, _train_job, [(settings, j) for j in range(settings.n_trainings)])
+    keepers = [keeper for keeper, _ in trained]
+    jobs = [(settings, i, keepers[i % len(keepers)] if keepers else None)
+            for i in range(settings.experiments)]
+    outcomes = _map(executor, _experiment_job, jobs)
+    table = pd.DataFrame([row for rows, _ in outcomes for row in rows])
+    decision_rows = [{"experiment": i, "path": p, "count": int(c)}
+                     for i, (_, d) in enumerate(outcomes) if d is not None
+                     for p, c in enumerate(d)]
+    curves = pd.DataFrame(
+        [{"training": j, "window": k, "episodes": (k + 1) * settings.convergence.window,
+          "success_rate": float(rate)}
+         for j, (_, t) in enumerate(trained) for k, rate in enumerate(t.curve)],
+        columns=["training", "window", "episodes", "success_rate"])
+    trainings = pd.DataFrame(
+        [{"training": j, "episodes": t.episodes, "converged": t.converged,
+          "final_success_rate": t.final_success_rate, "seconds": t.seconds}
+         for j, (_, t) in enumerate(trained)],
+        columns=["training", "episodes", "converged", "final_success_rate", "seconds"])
+    decisions = pd.DataFrame(decision_rows, columns=["experiment", "path", "count"])
+    return StudyResult(settings, table, curves, trainings, decisions)
+
+
+def high_power(settings, experiments):
+    """The same study with more paired experiments (the trainings are capped at the
+    original study's number of experiments and cycled)."""
+    trainings = settings.trainings if settings.trainings is not None else settings.experiments
+    return replace(settings, experiments=experiments, trainings=trainings)
+
+
+DATA_FILES = {"study": "study.csv", "high_power": "study_high_power.csv",
+              "curves": "training_curves.csv", "trainings": "trainings.csv",
+              "decisions": "decisions.csv"}
+
+
+def run_and_store(settings, high_power_experiments, data_dir, executor=None):
+    """The study and its high-power rerun, written to ``data_dir`` with provenance; returns
+    (result, high-power result)."""
+    data_dir = Path(data_dir)
+    seeds = "SeedSequence(master_seed, spawn_key=(experiment, 0)) evaluates, (training, 1) trains"
+    start = time.perf_counter()
+    result = run_study(settings, executor)
+    seconds = time.perf_counter() - start
+    frames = {"study": result.table, "curves": result.curves, "trainings": result.trainings,
+              "decisions": result.decisions}
+    for key, frame in frames.items():
+        write_with_provenance(data_dir / DATA_FILES[key], frame, settings.to_dict(), seconds,
+                              seeds=seeds)
+    big = high_power(settings, high_power_experiments)
+    start = time.perf_counter()
+    high = run_study(big, executor)
+    write_with_provenance(data_dir / DATA_FILES["high_power"], high.table, big.to_dict(),
+                          time.perf_counter() - start, seeds=seeds)
+    return result, high

@@ -1,0 +1,284 @@
+"""The paper's figures, drawn from study data and from the code itself (so that explanatory
+figures cannot drift from what the simulator does). Every function returns a matplotlib
+Figure; :func:`save_figure` writes it byte-stably as PNG and PDF."""
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import seaborn as sns  # noqa: E402
+from matplotlib.patches import FancyBboxPatch, Rectangle  # noqa: E402
+
+from . import constants as C  # noqa: E402
+from .kernels import goalie as G  # noqa: E402
+from .kernels.observation import VARIABLE_NAMES, X_HIGH, X_LOW, Y_HALF  # noqa: E402
+from .tilecoding import TileCoder  # noqa: E402
+
+STRATEGY_LABELS = {"agent2d": "Base team (Agent2D)", "random": "Random decision",
+                   "sarsa": "Proposed approach (Sarsa)", "move": "Always Move",
+                   "intercept": "Always Intercept"}
+COLOURS = {"ball": "#222222", "keeper": "#2ca02c", "attacker": "#1f77b4"}
+
+
+def save_figure(figure, folder, stem):
+    """``stem``.png and ``stem``.pdf in ``folder`` without timestamps; returns the paths."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    png = folder / f"{stem}.png"
+    pdf = folder / f"{stem}.pdf"
+    figure.savefig(png, dpi=150, metadata={"Software": None})
+    figure.savefig(pdf, metadata={"CreationDate": None, "Producer": None, "Creator": None})
+    plt.close(figure)
+    return [png, pdf]
+
+
+def success_boxplot(table, strategies, title):
+    """Figs 10 and 12: successes per experiment of each strategy, box plot and points."""
+    data = table[table.strategy.isin(strategies)].copy()
+    data["strategy"] = pd.Categorical(data.strategy.map(STRATEGY_LABELS),
+                                      [STRATEGY_LABELS[s] for s in strategies])
+    figure, ax = plt.subplots(figsize=(6, 4))
+    sns.boxplot(data=data, x="strategy", y="successes", ax=ax, color="#dddddd", width=0.5,
+                fliersize=0)
+    sns.swarmplot(data=data, x="strategy", y="successes", ax=ax, size=3.5, color="#444444")
+    episodes = int(data.episodes.iloc[0])
+    ax.set_xlabel("")
+    ax.set_ylabel(f"successes per experiment of {episodes} episodes")
+    ax.set_title(title)
+    figure.tight_layout()
+    return figure
+
+
+def training_curve(curves):
+    """Fig 11: success rate of each 10-episode window during training, mean over the
+    trainings with the 10-90 % band (trainings that already stopped drop out)."""
+    grouped = curves.groupby("episodes").success_rate
+    summary = pd.DataFrame({"mean": grouped.mean(), "low": grouped.quantile(0.1),
+                            "high": grouped.quantile(0.9), "n": grouped.size()}).reset_index()
+    figure, ax = plt.subplots(figsize=(7, 4))
+    ax.fill_between(summary.episodes, summary.low, summary.high, color="#1f77b4", alpha=0.25,
+                    linewidth=0, label="10-90 % of trainings")
+    ax.plot(summary.episodes, summary["mean"], color="#1f77b4", label="mean")
+    ax.set_xlabel("training episodes")
+    ax.set_ylabel("success rate in 10 episodes")
+    ax.set_ylim(0, 1)
+    ax.set_title(f"Training of {curves.training.nunique()} Sarsa keepers")
+    ax.legend(loc="lower right")
+    figure.tight_layout()
+    return figure
+
+
+def _draw_tiles(ax, coder, variable, row_height=0.8):
+    low, width, offsets, *_ = coder.arrays()
+    for t, offset in enumerate(offsets[variable]):
+        for k in range(coder.tiles):
+            start = low[variable] + offset + k * width[variable]
+            ax.add_patch(Rectangle((start, t), width[variable], row_height, fill=False,
+                                   linewidth=1.2))
+    ax.set_ylim(-0.5, coder.tilings + 0.5)
+    ax.set_yticks(np.arange(coder.tilings) + row_height / 2,
+                  [f"tiling {t + 1}" for t in range(coder.tilings)])
+
+
+def tile_coding_example():
+    """Fig 4: two tilings of four tiles of width 0.25 on [0, 1], the second offset by 0.15,
+    and the codes of p = 0.2 and q = 0.3 (computed by the library's tile coder)."""
+    coder = TileCoder(variables=1, tilings=2, tiles=4, width=0.25, low=0.0, high=1.0,
+                      offsets=[0.0, 0.15])
+    figure, ax = plt.subplots(figsize=(7, 2.8))
+    _draw_tiles(ax, coder, 0)
+    for name, x, colour in (("p", 0.2, "#d62728"), ("q", 0.3, "#1f77b4")):
+        code = "".join(map(str, coder.encode([x])))
+        ax.axvline(x, color=colour, linestyle="--")
+        ax.text(x, coder.tilings + 0.1, f"{name} = {x}: ({','.join(code)})", color=colour,
+                ha="center", fontsize=9)
+    ax.set_xlim(-0.05, 1.2)
+    ax.set_xlabel("X")
+    ax.set_title("Tile coding: two tilings, offset 0.15")
+    figure.tight_layout()
+    return figure
+
+
+def paper_tiles(coder=None):
+    """Fig 7: the paper's four overlapping tiles of width 0.7 on [-1, 1] (our offsets)."""
+    coder = coder or TileCoder.paper()
+    figure, ax = plt.subplots(figsize=(7, 2.8))
+    _draw_tiles(ax, coder, 0)
+    low, width, offsets, *_ = coder.arrays()
+    for t, offset in enumerate(offsets[0]):
+        start = low[0] + offset
+        ax.text(start + width[0] / 2, t + 0.4, f"[{start:.2f}, {start + width[0]:.2f}]",
+                ha="center", va="center", fontsize=8)
+    ax.set_xlim(-1.1, 1.1)
+    ax.set_xlabel("normalised state variable")
+    ax.set_title(f"{coder.tilings} tilings of one tile, width {width[0]:g}")
+    figure.tight_layout()
+    return figure
+
+
+def draw_half_field(ax):
+    """The offense half (x from 0 to 52.5 m), global frame, with the defended goal."""
+    L, W = C.PITCH_HALF_LENGTH, C.PITCH_HALF_WIDTH
+    ax.add_patch(Rectangle((0, -W), L, 2 * W, fill=True, color="#e8f4e8", zorder=0))
+    ax.add_patch(Rectangle((0, -W), L, 2 * W, fill=False, color="black", linewidth=1))
+    ax.add_patch(Rectangle((C.PENALTY_AREA_X, -C.PENALTY_AREA_HALF_WIDTH), C.PENALTY_AREA_LENGTH,
+                           2 * C.PENALTY_AREA_HALF_WIDTH, fill=False, color="black",
+                           linewidth=0.8))
+    ax.add_patch(Rectangle((L - 5.5, -9.16), 5.5, 18.32, fill=False, color="black",
+                           linewidth=0.8))
+    ax.add_patch(Rectangle((L, -C.GOAL_HALF_WIDTH), 2.44, 2 * C.GOAL_HALF_WIDTH, fill=False,
+                           color="black", linewidth=1.5))
+    ax.set_xlim(-2, L + 4)
+    ax.set_ylim(-W - 2, W + 2)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m, global frame)")
+    ax.set_ylabel("y (m)")
+
+
+def _positions(state):
+    from .kernels import state as S
+
+    return {"ball": (state[S.BX], state[S.BY]),
+            "keeper": (state[S.KEEPER + S.PX], state[S.KEEPER + S.PY]),
+            "attacker": (state[S.ATTACKER + S.PX], state[S.ATTACKER + S.PY])}
+
+
+def state_variables(state):
+    """Fig 5: the six state variables (ball, keeper and attacker x, y) on the half field."""
+    figure, ax = plt.subplots(figsize=(6, 6.5))
+    draw_half_field(ax)
+    for name, (x, y) in _positions(state).items():
+        ax.plot([x, x], [-C.PITCH_HALF_WIDTH - 2, y], color=COLOURS[name], linewidth=0.6,
+                linestyle=":")
+        ax.plot([-2, x], [y, y], color=COLOURS[name], linewidth=0.6, linestyle=":")
+        ax.scatter([x], [y], s=80 if name != "ball" else 30, color=COLOURS[name], zorder=3,
+                   label=f"{name} ({x:.1f}, {y:.1f})")
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title("State variables: ball, keeper, attacker positions")
+    figure.tight_layout()
+    return figure
+
+
+def normalisation():
+    """Fig 6: HFO's normalisation of x and y to [-1, 1] (the defender's own frame)."""
+    from .kernels.observation import normalise_x, normalise_y
+
+    figure, (left, right) = plt.subplots(1, 2, figsize=(9, 3.4))
+    xs = np.linspace(-5.25, 57.75, 200)
+    left.plot(xs, [normalise_x(x) for x in xs])
+    left.set_xlabel("global x (m)")
+    left.set_ylabel("normalised")
+    left.set_title(f"x: own frame [{X_LOW}, {X_HIGH}] -> [-1, 1]")
+    for x, label in ((0.0, "midline"), (52.5, "goal line")):
+        left.axvline(x, color="grey", linestyle=":")
+        left.text(x, 0.8, label, rotation=90, fontsize=8, ha="right")
+    ys = np.linspace(-Y_HALF, Y_HALF, 200)
+    right.plot(ys, [normalise_y(y) for y in ys])
+    right.set_xlabel("global y (m)")
+    right.set_title(f"y: own frame [-{Y_HALF}, {Y_HALF}] -> [-1, 1]")
+    figure.suptitle("Normalisation of the " + ", ".join(VARIABLE_NAMES))
+    figure.tight_layout()
+    return figure
+
+
+# (node, question, the paths that leave it on "yes", outcome of "yes")
+FLOWCHART = (
+    ("A", "ball in the penalty area?\n(next ball in the danger box)",
+     (G.PATH_A_F, G.PATH_A_G, G.PATH_A_H, G.PATH_A_CHASE), None),
+    ("F", "teammate closest who can reach it?", (G.PATH_A_F,), "basic move"),
+    ("G", "ball too close?", (G.PATH_A_G,), "chase"),
+    ("H", "opponent arrives faster?", (G.PATH_A_H,), "basic move"),
+    ("shot", "shot moving toward the goal,\nkeeper faster?", (G.PATH_SHOT,), "chase"),
+    ("B", "interception outside the penalty area?", (G.PATH_B,), "basic move"),
+    ("C", "teammate close to the ball,\nno close opponent?", (G.PATH_C,), "basic move"),
+    ("D", "opponent arrives faster?", (G.PATH_D,), "basic move"),
+    ("E", "opponent closer to the ball?", (G.PATH_E,), "basic move"),
+)
+
+
+def flowchart_edges(path_counts):
+    """(node, cycles reaching it, cycles answering yes) for every decision of FLOWCHART,
+    from the counts of flowchart paths (``path_counts[PATH_*]``)."""
+    counts = np.asarray(path_counts)
+    total = counts.sum() - counts[G.PATH_CATCH]
+    in_a = sum(counts[p] for p in FLOWCHART[0][2])
+    edges = [("A", total, in_a)]
+    reach = in_a
+    for node, _, yes_paths, _ in FLOWCHART[1:4]:
+        yes = sum(counts[p] for p in yes_paths)
+        edges.append((node, reach, yes))
+        reach -= yes
+    reach = total - in_a
+    for node, _, yes_paths, _ in FLOWCHART[4:]:
+        yes = sum(counts[p] for p in yes_paths)
+        edges.append((node, reach, yes))
+        reach -= yes
+    return edges
+
+
+def flowchart(path_counts):
+    """Fig 9: the goalkeeper flowchart drawn from the decision predicates of
+    :mod:`keeperlab.kernels.goalie`, each answer labelled with how many keeper decisions
+    (cycles) took it."""
+    counts = np.asarray(path_counts)
+    edges = {node: (reach, yes) for node, reach, yes in flowchart_edges(counts)}
+    figure, ax = plt.subplots(figsize=(10, 9))
+    ax.set_axis_off()
+    ax.set_xlim(0, 10)
+    ax.set_ylim(0, 11)
+    positions = {"A": (2.5, 10.0), "F": (2.5, 8.4), "G": (2.5, 6.8), "H": (2.5, 5.2),
+                 "shot": (7.0, 8.4), "B": (7.0, 6.8), "C": (7.0, 5.2), "D": (7.0, 3.6),
+                 "E": (7.0, 2.0)}
+    for node, question, _, outcome in FLOWCHART:
+        x, y = positions[node]
+        ax.add_patch(FancyBboxPatch((x - 1.6, y - 0.45), 3.2, 0.9, boxstyle="round,pad=0.05",
+                                    facecolor="#fff7e0", edgecolor="black"))
+        ax.text(x, y, f"{node}: {question}", ha="center", va="center", fontsize=7.5)
+        reach, yes = edges[node]
+        if outcome is not None:
+            ax.annotate(f"yes {yes:,} -> {outcome}", (x + 1.7, y), fontsize=7,
+                        va="center", color="#9b2222" if outcome == "chase" else "#225e9b")
+    chain = (("A", "F"), ("F", "G"), ("G", "H"), ("shot", "B"), ("B", "C"), ("C", "D"),
+             ("D", "E"))
+    for a, b in chain:
+        (xa, ya), (xb, yb) = positions[a], positions[b]
+        reach, yes = edges[a]
+        label = f"yes {yes:,}" if a == "A" else f"no {reach - yes:,}"
+        ax.annotate("", (xb, yb + 0.5), (xa, ya - 0.5), arrowprops={"arrowstyle": "->"})
+        ax.text(xa + 0.1, (ya + yb) / 2, label, fontsize=7)
+    reach_a, yes_a = edges["A"]
+    ax.annotate("", (positions["shot"][0] - 1.6, positions["shot"][1]),
+                (positions["A"][0] + 1.6, positions["A"][1]), arrowprops={"arrowstyle": "->"})
+    ax.text(4.6, 9.4, f"no {reach_a - yes_a:,}", fontsize=7)
+    h_reach, h_yes = edges["H"]
+    ax.text(2.5, 4.3, f"no {h_reach - h_yes:,} -> chase", ha="center", fontsize=7,
+            color="#9b2222")
+    e_reach, e_yes = edges["E"]
+    ax.text(7.0, 1.1, f"no {e_reach - e_yes:,} -> chase", ha="center", fontsize=7,
+            color="#9b2222")
+    ax.text(0.2, 0.3, f"before the flowchart: catch {int(counts[G.PATH_CATCH]):,} "
+                      f"(ball within 1.25 m in the box). C and F need a teammate: never true "
+                      f"with a lone goalie.", fontsize=7)
+    ax.set_title("Agent2D goalkeeper: is_ball_chase_situation (decisions A-H)")
+    return figure
+
+
+def trial_snapshot(states, outcome):
+    """Fig 2-like: one trial on the half field, the trails of ball, keeper and attacker."""
+    figure, ax = plt.subplots(figsize=(6, 6.5))
+    draw_half_field(ax)
+    trails = {name: np.array([_positions(s)[name] for s in states]) for name in COLOURS}
+    for name, trail in trails.items():
+        ax.plot(trail[:, 0], trail[:, 1], color=COLOURS[name], linewidth=1, alpha=0.7)
+        ax.scatter(*trail[-1], s=80 if name != "ball" else 30, color=COLOURS[name], zorder=3,
+                   label=name)
+        ax.scatter(*trail[0], s=25, facecolors="none", edgecolors=COLOURS[name], zorder=3)
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title(f"A trial of {len(states)} cycles: {outcome}")
+    figure.tight_layout()
+    return figure

@@ -1,0 +1,243 @@
+"""The reproduced paper: its published numbers, our versions of its tables and claims, and the
+reproduction report (``paper/README.md``).
+
+Verdicts. A summary value (AVG of successes per experiment) is *reproduced* when ours lies
+within two standard errors of the published one (published STD / sqrt(30)), i.e. the two are
+statistically indistinguishable at about 95 %; otherwise *not reproduced*. A claim (strategy X
+beats Y, one-sided Wilcoxon p < 0.05) is *reproduced* when our paired test finds the same
+direction with p < 0.05, *partly* when the direction agrees but p >= 0.05, and *not
+reproduced* when the direction is reversed.
+"""
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from .stats import power, success_summary, wilcoxon_greater
+from .tables import hypothesis_table, summary_table, to_markdown
+
+ALPHA = 0.05
+
+# Published values (paper §VI, Tables IV-VIII): successes per experiment of 50 episodes.
+PUBLISHED_SUMMARIES = {
+    "table4": {"strategy": "agent2d", "AVG": 8.03, "MAX": 13, "MIN": 3, "STD": 2.31},
+    "table5": {"strategy": "random", "AVG": 9.30, "MAX": 15, "MIN": 5, "STD": 2.58},
+    "table7": {"strategy": "sarsa", "AVG": 18.73, "MAX": 27, "MIN": 11, "STD": 3.81},
+}
+PUBLISHED_TESTS = {
+    "table6": {"better": "random", "worse": "agent2d", "better_mean": 9.30, "worse_mean": 8.03,
+               "difference": 1.27, "p": 0.04128},
+    "table8": {"better": "sarsa", "worse": "random", "better_mean": 18.73, "worse_mean": 9.30,
+               "difference": 9.43, "p": 0.0001},
+}
+PUBLISHED_EXPERIMENTS = 30
+PUBLISHED_EPISODES = 50
+CAPTIONS = {
+    "table4": "Success rate of base team (Agent2D goalkeeper), Study I",
+    "table5": "Success rate of random decision, Study I",
+    "table6": "Hypothesis test of Study I (random > base team)",
+    "table7": "Success rate of the proposed approach (Sarsa), Study II",
+    "table8": "Hypothesis test of Study II (proposed approach > random)",
+}
+CLAIMS = {
+    "table6": "Study I: the Agent2D base goalkeeper is worse than a keeper choosing Move or "
+              "Intercept at random",
+    "table8": "Study II: the Sarsa(lambda) keeper with tile coding beats the random keeper",
+}
+
+
+def successes(table, strategy):
+    rows = table[table.strategy == strategy].sort_values("experiment")
+    if rows.empty:
+        raise ValueError(f"strategy {strategy!r} is not in the table")
+    return rows.successes.to_numpy()
+
+
+def episodes_of(table):
+    return int(table.episodes.iloc[0])
+
+
+def summary_verdict(table_id, ours_avg):
+    published = PUBLISHED_SUMMARIES[table_id]
+    se = published["STD"] / math.sqrt(PUBLISHED_EXPERIMENTS)
+    return "reproduced" if abs(ours_avg - published["AVG"]) <= 2 * se else "not reproduced"
+
+
+def claim_verdict(result):
+    if result.mean_difference <= 0:
+        return "not reproduced"
+    return "reproduced" if result.p_value < ALPHA else "partly"
+
+
+def summary_tables(table):
+    """Tables IV, V, VII as the paper prints them, from a study table."""
+    out = {}
+    for table_id, published in PUBLISHED_SUMMARIES.items():
+        if published["strategy"] in set(table.strategy):
+            out[table_id] = summary_table(successes(table, published["strategy"]),
+                                          episodes_of(table))
+    return out
+
+
+def test_tables(table, seed=0):
+    """Tables VI, VIII (and their WilcoxonResult), from a study table."""
+    out = {}
+    for table_id, t in PUBLISHED_TESTS.items():
+        if {t["better"], t["worse"]} <= set(table.strategy):
+            out[table_id] = hypothesis_table(successes(table, t["better"]),
+                                             successes(table, t["worse"]), t["better"],
+                                             t["worse"], seed=seed)
+    return out
+
+
+def baselines_table(table):
+    """Every strategy of a study: summary of successes per experiment (beyond the paper)."""
+    rows = []
+    for strategy in table.strategy.unique():
+        s = success_summary(successes(table, strategy), episodes_of(table))
+        sub = table[table.strategy == strategy]
+        rows.append({"strategy": strategy, "AVG": round(s["AVG"], 2), "STD": round(s["STD"], 2),
+                     "success %": round(s["AVG%"], 2),
+                     **{k: int(sub[k].sum()) for k in
+                        ("GOAL", "CAPTURED_BY_DEFENSE", "OUT_OF_BOUNDS", "OUT_OF_TIME")}})
+    return pd.DataFrame(rows)
+
+
+@dataclass(frozen=True)
+class PowerCheck:
+    """A claim rerun with many paired experiments, and the power the paper's design had."""
+
+    table_id: str
+    experiments: int
+    result: object  # WilcoxonResult on the high-power run
+    power_at_published_effect: float
+    power_at_our_effect: float
+
+
+def power_checks(high_power_table, seed=0):
+    """Each claim on the high-power run; the power of a 30-pair one-sided test at the
+    published effect and at ours, with our paired differences' spread."""
+    checks = {}
+    for table_id, t in PUBLISHED_TESTS.items():
+        if not {t["better"], t["worse"]} <= set(high_power_table.strategy):
+            continue
+        d = successes(high_power_table, t["better"]) - successes(high_power_table, t["worse"])
+        result = wilcoxon_greater(successes(high_power_table, t["better"]),
+                                  successes(high_power_table, t["worse"]), seed=seed)
+        checks[table_id] = PowerCheck(
+            table_id, int(d.size), result,
+            power(d, t["difference"], n=PUBLISHED_EXPERIMENTS, seed=seed),
+            power(d, float(d.mean()), n=PUBLISHED_EXPERIMENTS, seed=seed))
+    return checks
+
+
+def _fmt(value, digits=2):
+    return f"{value:.{digits}f}"
+
+
+def report_markdown(table, high_power_table, trainings, choices_path="../docs/modelling.md"):
+    """The reproduction report: every published number beside ours, with verdicts."""
+    episodes = episodes_of(table)
+    experiments = table.experiment.nunique()
+    lines = ["# Reproduction report", "",
+             "*A Baseline Approach for Goalkeeper Strategy using Sarsa with Tile Coding on the "
+             "Half Field Offense Environment*, rebuilt with keeperlab's simulator "
+             "(`tox -e reproduce`). Generated by `notebooks/report.ipynb`; do not edit.", "",
+             f"Protocol: {experiments} paired experiments of {episodes} episodes; in each "
+             "experiment every strategy meets the same trial start states. Success = "
+             "(captured + out of bounds + out of time) / episodes.", ""]
+    lines += ["## Summary tables (successes per experiment)", "",
+              "| table | strategy | published AVG (STD) | ours AVG (STD) | published MAX / MIN "
+              "| ours MAX / MIN | verdict |", "|---|---|---|---|---|---|---|"]
+    for table_id, p in PUBLISHED_SUMMARIES.items():
+        if p["strategy"] not in set(table.strategy):
+            continue
+        s = success_summary(successes(table, p["strategy"]), episodes)
+        lines.append(
+            f"| {table_id[5:]} | {p['strategy']} | {_fmt(p['AVG'])} ({_fmt(p['STD'])}) = "
+            f"{100 * p['AVG'] / PUBLISHED_EPISODES:.2f} % | {_fmt(s['AVG'])} ({_fmt(s['STD'])}) "
+            f"= {s['AVG%']:.2f} % | {p['MAX']} / {p['MIN']} | {s['MAX']:.0f} / {s['MIN']:.0f} | "
+            f"{summary_verdict(table_id, s['AVG'])} |")
+    lines += ["", "## Claims (one-sided Wilcoxon signed-rank tests)", "",
+              "| table | claim | published diff, p | ours diff [95 % CI], p (W+, n non-zero) "
+              "| effect size r | verdict |", "|---|---|---|---|---|---|"]
+    tests = test_tables(table)
+    for table_id, (frame, r) in tests.items():
+        p = PUBLISHED_TESTS[table_id]
+        lines.append(
+            f"| {table_id[5:]} | {CLAIMS[table_id]} | {_fmt(p['difference'])}, {p['p']:g} | "
+            f"{_fmt(r.mean_difference)} [{_fmt(r.ci_low)}, {_fmt(r.ci_high)}], {r.p_value:.3g} "
+            f"({r.statistic:g}, {r.n_nonzero}) | {r.rank_biserial:.2f} | {claim_verdict(r)} |")
+    if tests:
+        lines += ["", f"p-values: {next(iter(tests.values()))[1].method}.", ""]
+    checks = power_checks(high_power_table)
+    if checks:
+        n = next(iter(checks.values())).experiments
+        lines += [f"## Beyond the paper: {n} paired experiments", "",
+                  "| claim | diff [95 % CI] | p | verdict | power of 30 pairs at the published "
+                  "effect | at our effect |", "|---|---|---|---|---|---|"]
+        for table_id, c in checks.items():
+            r = c.result
+            lines.append(f"| {table_id[5:]} | {_fmt(r.mean_difference)} [{_fmt(r.ci_low)}, "
+                         f"{_fmt(r.ci_high)}] | {r.p_value:.3g} | {claim_verdict(r)} | "
+                         f"{c.power_at_published_effect:.2f} | {c.power_at_our_effect:.2f} |")
+        lines += ["", "Power: the share of 2,000 simulated 30-pair studies whose one-sided test "
+                  "gives p < 0.05, drawing pairs from our high-power paired differences "
+                  "re-centred on the effect.", ""]
+    lines += ["## All strategies, including the trivial keepers", "",
+              to_markdown(baselines_table(table))]
+    if high_power_table is not None and len(high_power_table):
+        lines += [f"With {high_power_table.experiment.nunique()} experiments:", "",
+                  to_markdown(baselines_table(high_power_table))]
+    if trainings is not None and len(trainings):
+        lines += ["## Training", "",
+                  f"{len(trainings)} Sarsa keepers, one per experiment; episodes to convergence "
+                  f"mean {trainings.episodes.mean():.0f} (min {trainings.episodes.min()}, max "
+                  f"{trainings.episodes.max()}); {int(trainings.converged.sum())} converged; "
+                  f"{trainings.seconds.sum():.1f} s of training in all.", ""]
+    lines += ["## Figures", ""]
+    for stem, caption in FIGURES.items():
+        lines.append(f"- [{caption}](figures/{stem}.png)")
+    lines += ["", "## Choices where the paper is silent", "",
+              "- Sarsa(lambda): lambda = 0.9 and epsilon = 0.1 (the HFO Sarsa work the paper "
+              "cites), replacing traces, alpha divided by the active features, a decision "
+              "every cycle, the greedy policy with learning off during evaluation.",
+              "- Tile offsets: the four tiles of width 0.7 spread evenly over [-1, 1] "
+              "(starts -1, -0.567, -0.133, 0.3); each variable tiled on its own (24 features "
+              "per action).",
+              "- Convergence: the cumulative mean of the 10-episode success rates moves by "
+              "less than 0.002 for 20 consecutive windows, after at least 200 episodes "
+              "(at most 5,000).",
+              "- One keeper trained per experiment (captures the learner's variance); the "
+              "high-power reruns cycle through those keepers.",
+              "- STD is the sample standard deviation (ddof 1).", "",
+              "## What differs between HFO and this simulator", "",
+              f"See [{choices_path}]({choices_path}). In short: agents see the full state "
+              "(HFO players see through noisy, limited vision); the attacker's chain search is "
+              "one action deep; Body_SmartKick and the intercept model are simplified; the "
+              "server's post-terminal cycle and the learning agent's 3 NOOP steps are not "
+              "simulated.", ""]
+    return "\n".join(lines)
+
+
+FIGURES = {
+    "fig2-trial-snapshot": "Fig. 2: a trial on the half field",
+    "fig4-tile-coding": "Fig. 4: tile coding of p and q",
+    "fig5-state-variables": "Fig. 5: the six state variables",
+    "fig6-normalisation": "Fig. 6: normalisation of the state variables",
+    "fig7-paper-tiles": "Fig. 7: four overlapping tiles of width 0.7",
+    "fig9-goalie-flowchart": "Fig. 9: the goalkeeper flowchart with decision counts",
+    "fig10-study1-boxplot": "Fig. 10: Study I box plot",
+    "fig11-training-curve": "Fig. 11: training curve",
+    "fig12-study2-boxplot": "Fig. 12: Study II box plot",
+}
+
+
+def load_frame(path):
+    path = Path(path)
+    if not path.exists():
+        raise ValueError(f"{path} does not exist: run the experiments notebook first")
+    return pd.read_csv(path)
+

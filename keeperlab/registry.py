@@ -1,0 +1,97 @@
+"""Every table and figure of the paper, mapped to the notebook that makes it, its parameters
+(full and smoke) and its output files. ``run`` executes notebooks with papermill and refuses
+unknown or misspelt parameters (papermill itself only warns)."""
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+REPOSITORY = Path(__file__).resolve().parent.parent
+NOTEBOOKS = REPOSITORY / "notebooks"
+
+
+@dataclass(frozen=True)
+class Artefact:
+    id: str
+    notebook: str
+    description: str
+    full: dict
+    smoke: dict
+    outputs: tuple = field(default_factory=tuple)  # relative to the output folder
+
+
+ARTEFACTS = (
+    Artefact("experiments", "experiments.ipynb",
+             "paired experiments of every strategy, training, high-power rerun (data/)",
+             full={"master_seed": 2021, "experiments": 30, "episodes": 50,
+                   "high_power_experiments": 1000, "workers": 2, "max_episodes": 5000,
+                   "min_episodes": 200},
+             smoke={"master_seed": 2021, "experiments": 4, "episodes": 10,
+                    "high_power_experiments": 8, "workers": 1, "max_episodes": 40,
+                    "min_episodes": 20},
+             outputs=("data/study.csv", "data/study.json", "data/study_high_power.csv",
+                      "data/training_curves.csv", "data/trainings.csv", "data/decisions.csv")),
+    Artefact("study1", "study1.ipynb", "Study I: Tables IV-VI, Fig. 10, baselines, power",
+             full={}, smoke={},
+             outputs=("paper/tables/table4-base-team.md", "paper/tables/table5-random.md",
+                      "paper/tables/table6-study1-test.md", "paper/tables/baselines.md",
+                      "paper/figures/fig10-study1-boxplot.png")),
+    Artefact("study2", "study2.ipynb", "Study II: Tables VII-VIII, Figs 11-12, power",
+             full={}, smoke={},
+             outputs=("paper/tables/table7-sarsa.md", "paper/tables/table8-study2-test.md",
+                      "paper/figures/fig11-training-curve.png",
+                      "paper/figures/fig12-study2-boxplot.png")),
+    Artefact("figures", "figures.ipynb", "explanatory figures 2, 4, 5, 6, 7, 9",
+             full={"snapshot_seed": 7}, smoke={"snapshot_seed": 7},
+             outputs=tuple(f"paper/figures/{s}.png" for s in (
+                 "fig2-trial-snapshot", "fig4-tile-coding", "fig5-state-variables",
+                 "fig6-normalisation", "fig7-paper-tiles", "fig9-goalie-flowchart"))),
+    Artefact("report", "report.ipynb", "the reproduction report paper/README.md",
+             full={}, smoke={}, outputs=("paper/README.md",)),
+)
+BY_ID = {a.id: a for a in ARTEFACTS}
+
+
+def notebook_parameters(artefact):
+    """Parameter names the notebook declares (its ``parameters`` cell)."""
+    import papermill
+
+    return set(papermill.inspect_notebook(str(NOTEBOOKS / artefact.notebook)))
+
+
+def check_parameters(artefact, parameters):
+    declared = notebook_parameters(artefact)
+    unknown = sorted(set(parameters) - declared)
+    if unknown:
+        raise ValueError(f"notebook {artefact.notebook} has no parameter(s) {unknown}; it "
+                         f"takes {sorted(declared)}")
+
+
+def run(only=None, smoke=False, output_dir=REPOSITORY, overrides=None, progress=False):
+    """Execute the notebooks (all, or the ids in ``only``) in registry order into
+    ``output_dir``; executed notebooks go to ``output_dir/paper/notebooks``. Returns the
+    output files written."""
+    import papermill
+
+    ids = list(only) if only else [a.id for a in ARTEFACTS]
+    unknown = [i for i in ids if i not in BY_ID]
+    if unknown:
+        raise ValueError(f"only must name artefacts from {list(BY_ID)}, got {unknown}")
+    output_dir = Path(output_dir).resolve()
+    written = []
+    for artefact in ARTEFACTS:
+        if artefact.id not in ids:
+            continue
+        parameters = dict(artefact.smoke if smoke else artefact.full)
+        parameters.update((overrides or {}).get(artefact.id, {}))
+        parameters["output_dir"] = str(output_dir)
+        check_parameters(artefact, parameters)
+        executed = output_dir / "paper" / "notebooks" / artefact.notebook
+        executed.parent.mkdir(parents=True, exist_ok=True)
+        papermill.execute_notebook(str(NOTEBOOKS / artefact.notebook), str(executed),
+                                   parameters=parameters, cwd=str(NOTEBOOKS),
+                                   progress_bar=progress, kernel_name="python3")
+        missing = [o for o in artefact.outputs if not (output_dir / o).exists()]
+        if missing:
+            raise RuntimeError(f"notebook {artefact.notebook} did not write {missing}")
+        written += [output_dir / o for o in artefact.outputs]
+    return written

@@ -1,0 +1,122 @@
+"""Statistics of the paper's tables: success summaries (Tables IV, V, VII) and the one-sided
+Wilcoxon signed-rank test of paired experiments (Tables VI, VIII), with an effect size, a
+bootstrap confidence interval and a Monte-Carlo power estimate.
+
+Success counts tie often. ``scipy.stats.wilcoxon`` with ``method="auto"`` then silently
+switches to the normal approximation, and its exact method assumes no ties. Here the p-value
+is always the **exact permutation p-value**: the distribution of W+ over all 2^n sign flips of
+the n non-zero differences, with tied differences given their mid-ranks, computed by dynamic
+programming over the (doubled, hence integer) ranks. It equals ``scipy.stats.wilcoxon`` with
+``method=PermutationMethod(n_resamples=inf)``, at a cost linear in n^3 instead of 2^n.
+"""
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy import stats
+
+BOOTSTRAP_RESAMPLES = 10_000
+EXACT_METHOD = "exact permutation (all 2^n sign flips, mid-ranks for ties, zeros dropped)"
+
+
+def _counts(values, name):
+    values = np.asarray(values, dtype=float)
+    if values.ndim != 1 or values.size == 0 or not np.all(np.isfinite(values)):
+        raise ValueError(f"{name} must be a non-empty 1-D array of finite numbers")
+    return values
+
+
+def success_summary(successes, episodes):
+    """AVG, MAX, MIN and STD (sample, ddof 1) of successes per experiment, in counts and as
+    a percentage of ``episodes``."""
+    s = _counts(successes, "successes")
+    if isinstance(episodes, bool) or not isinstance(episodes, (int, np.integer)) or episodes < 1:
+        raise ValueError(f"episodes must be a positive integer, got {episodes!r}")
+    std = float(s.std(ddof=1)) if s.size > 1 else 0.0
+    summary = {"AVG": float(s.mean()), "MAX": float(s.max()), "MIN": float(s.min()), "STD": std}
+    return {**summary, **{f"{k}%": 100.0 * v / episodes for k, v in summary.items()}}
+
+
+@dataclass(frozen=True)
+class WilcoxonResult:
+    """A one-sided paired comparison of ``x`` against ``y`` (alternative: x > y)."""
+
+    mean_x: float
+    mean_y: float
+    mean_difference: float
+    ci_low: float  # bootstrap 95 % interval of the mean difference (BCa)
+    ci_high: float
+    statistic: float  # W+, the sum of the ranks of positive differences
+    p_value: float
+    n: int  # pairs
+    n_nonzero: int  # pairs left after dropping zero differences
+    method: str
+    rank_biserial: float  # matched-pairs rank-biserial correlation
+
+    def to_dict(self):
+        return asdict(self)
+
+
+def rank_biserial(differences):
+    """Matched-pairs rank-biserial correlation (W+ - W-) / (W+ + W-), zeros dropped."""
+    d = np.asarray(differences, dtype=float)
+    d = d[d != 0]
+    if d.size == 0:
+        return 0.0
+    ranks = stats.rankdata(np.abs(d))
+    positive = ranks[d > 0].sum()
+    negative = ranks[d < 0].sum()
+    return float((positive - negative) / (positive + negative))
+
+
+def signed_rank_greater(differences):
+    """(W+, exact one-sided p-value P(W+ >= observed), n non-zero) for paired differences."""
+    d = np.asarray(differences, dtype=float)
+    d = d[d != 0]
+    if d.size == 0:
+        return 0.0, 1.0, 0
+    doubled = np.rint(2 * stats.rankdata(np.abs(d))).astype(np.int64)  # mid-ranks x 2
+    observed = int(doubled[d > 0].sum())
+    ways = np.zeros(int(doubled.sum()) + 1)
+    ways[0] = 1.0
+    for r in doubled:  # each rank is added (positive sign) or not, with probability 1/2
+        shifted = np.zeros_like(ways)
+        shifted[r:] = ways[:-r]
+        ways = 0.5 * (ways + shifted)
+    return observed / 2.0, float(min(1.0, ways[observed:].sum())), int(d.size)
+
+
+def wilcoxon_greater(x, y, seed=0):
+    """One-sided Wilcoxon signed-rank test of H1: x tends to exceed y (zeros dropped), with
+    the mean difference, its bootstrap (BCa, seeded) 95 % interval and the rank-biserial
+    correlation."""
+    x = _counts(x, "x")
+    y = _counts(y, "y")
+    if x.shape != y.shape:
+        raise ValueError(f"x and y must be paired (same length), got {x.size} and {y.size}")
+    d = x - y
+    statistic, p_value, n_nonzero = signed_rank_greater(d)
+    if d.size > 1 and np.ptp(d) > 0:
+        ci = stats.bootstrap((d,), np.mean, confidence_level=0.95,
+                             n_resamples=BOOTSTRAP_RESAMPLES,
+                             rng=np.random.default_rng(seed)).confidence_interval
+        low, high = float(ci.low), float(ci.high)
+    else:
+        low = high = float(d.mean())
+    return WilcoxonResult(float(x.mean()), float(y.mean()), float(d.mean()), low, high,
+                          statistic, p_value, int(d.size), n_nonzero, EXACT_METHOD,
+                          rank_biserial(d))
+
+
+def power(differences, effect, n=30, alpha=0.05, draws=2000, seed=0):
+    """Probability that a one-sided signed-rank test of ``n`` pairs finds p < ``alpha`` when
+    the mean paired difference is ``effect``: pairs are drawn with replacement from
+    ``differences`` re-centred on ``effect`` (keeping their spread and ties)."""
+    d = _counts(differences, "differences")
+    shifted = np.round(d - d.mean() + effect)
+    rng = np.random.default_rng(seed)
+    hits = 0
+    for _ in range(draws):
+        _, p, _ = signed_rank_greater(rng.choice(shifted, size=n, replace=True))
+        hits += p < alpha
+    return hits / draws
