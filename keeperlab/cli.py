@@ -3,7 +3,10 @@
 import argparse
 import json
 import sys
+import time
 
+from .registry import ARTEFACTS, REPOSITORY
+from .registry import run as run_registry
 from .sarsa import Convergence, SarsaKeeper, evaluate, train
 from .simulator import KEEPERS, simulate, warm_up
 
@@ -62,6 +65,20 @@ def build_parser():
                     help="stop after this many episodes even without convergence")
     tr.add_argument("--json", action="store_true", help="print one JSON object")
     tr.set_defaults(run=_train)
+
+    rep = commands.add_parser(
+        "reproduce",
+        help="rebuild the paper's tables and figures by running the notebooks",
+        description="Execute the registry's notebooks with papermill (keeperlab.registry).",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    rep.add_argument("--smoke", action="store_true", help="small parameters, for checks")
+    rep.add_argument("--only", action="append", choices=[a.id for a in ARTEFACTS],
+                     help="run only this artefact's notebook (repeatable)")
+    rep.add_argument("--output", default=str(REPOSITORY),
+                     help="folder that receives data/ and paper/")
+    rep.add_argument("--progress", action="store_true", help="show papermill progress bars")
+    rep.set_defaults(run=_reproduce)
     return parser
 
 
@@ -115,6 +132,15 @@ def _train(args):
     state = "converged" if training.converged else "did not converge"
     print(f"trained {training.episodes} episodes ({state}) in {training.seconds:.1f} s; "
           f"last 10-episode success {training.final_success_rate:.0%}; saved {args.out}")
+    return 0
+
+
+def _reproduce(args):
+    start = time.perf_counter()
+    written = run_registry(only=args.only, smoke=args.smoke, output_dir=args.output,
+                           progress=args.progress)
+    print(f"wrote {len(written)} files under {args.output} in "
+          f"{time.perf_counter() - start:.0f} s")
     return 0
 
 

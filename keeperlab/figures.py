@@ -229,9 +229,9 @@ def flowchart(path_counts):
     edges = {node: (reach, yes) for node, reach, yes in flowchart_edges(counts)}
     figure, ax = plt.subplots(figsize=(10, 9))
     ax.set_axis_off()
-    ax.set_xlim(0, 10)
+    ax.set_xlim(-0.5, 10.5)
     ax.set_ylim(0, 11)
-    positions = {"A": (2.5, 10.0), "F": (2.5, 8.4), "G": (2.5, 6.8), "H": (2.5, 5.2),
+    positions = {"A": (3.0, 10.0), "F": (3.0, 8.4), "G": (3.0, 6.8), "H": (3.0, 5.2),
                  "shot": (7.0, 8.4), "B": (7.0, 6.8), "C": (7.0, 5.2), "D": (7.0, 3.6),
                  "E": (7.0, 2.0)}
     for node, question, _, outcome in FLOWCHART:
@@ -241,8 +241,10 @@ def flowchart(path_counts):
         ax.text(x, y, f"{node}: {question}", ha="center", va="center", fontsize=7.5)
         reach, yes = edges[node]
         if outcome is not None:
-            ax.annotate(f"yes {yes:,} -> {outcome}", (x + 1.7, y), fontsize=7,
-                        va="center", color="#9b2222" if outcome == "chase" else "#225e9b")
+            left_column = x < 5.0
+            ax.text(x - 1.7 if left_column else x + 1.7, y, f"yes {yes:,} -> {outcome}",
+                    fontsize=7, va="center", ha="right" if left_column else "left",
+                    color="#9b2222" if outcome == "chase" else "#225e9b")
     chain = (("A", "F"), ("F", "G"), ("G", "H"), ("shot", "B"), ("B", "C"), ("C", "D"),
              ("D", "E"))
     for a, b in chain:
@@ -254,9 +256,9 @@ def flowchart(path_counts):
     reach_a, yes_a = edges["A"]
     ax.annotate("", (positions["shot"][0] - 1.6, positions["shot"][1]),
                 (positions["A"][0] + 1.6, positions["A"][1]), arrowprops={"arrowstyle": "->"})
-    ax.text(4.6, 9.4, f"no {reach_a - yes_a:,}", fontsize=7)
+    ax.text(5.0, 9.4, f"no {reach_a - yes_a:,}", fontsize=7)
     h_reach, h_yes = edges["H"]
-    ax.text(2.5, 4.3, f"no {h_reach - h_yes:,} -> chase", ha="center", fontsize=7,
+    ax.text(3.0, 4.3, f"no {h_reach - h_yes:,} -> chase", ha="center", fontsize=7,
             color="#9b2222")
     e_reach, e_yes = edges["E"]
     ax.text(7.0, 1.1, f"no {e_reach - e_yes:,} -> chase", ha="center", fontsize=7,

@@ -81,7 +81,7 @@ def summary_tables(table):
     return out
 
 
-def test_tables(table, seed=0):
+def hypothesis_tables(table, seed=0):
     """Tables VI, VIII (and their WilcoxonResult), from a study table."""
     out = {}
     for table_id, t in PUBLISHED_TESTS.items():
@@ -148,6 +148,17 @@ def report_markdown(table, high_power_table, trainings, choices_path="../docs/mo
              f"Protocol: {experiments} paired experiments of {episodes} episodes; in each "
              "experiment every strategy meets the same trial start states. Success = "
              "(captured + out of bounds + out of time) / episodes.", ""]
+    tests = hypothesis_tables(table)
+    if tests:
+        lines += ["## Verdict", ""]
+        for table_id, (_, r) in tests.items():
+            p = PUBLISHED_TESTS[table_id]
+            lines.append(f"- **{CLAIMS[table_id]}**: {claim_verdict(r)}. Published difference "
+                         f"{p['difference']:.2f} successes per 50 episodes (p = {p['p']:g}); "
+                         f"ours {r.mean_difference:.2f} (p = {r.p_value:.3g}).")
+        lines += ["- The success rates themselves differ from the published ones (table "
+                  "verdicts below): the simulator is not HFO, and it was not tuned to the "
+                  "paper.", ""]
     lines += ["## Summary tables (successes per experiment)", "",
               "| table | strategy | published AVG (STD) | ours AVG (STD) | published MAX / MIN "
               "| ours MAX / MIN | verdict |", "|---|---|---|---|---|---|---|"]
@@ -163,7 +174,6 @@ def report_markdown(table, high_power_table, trainings, choices_path="../docs/mo
     lines += ["", "## Claims (one-sided Wilcoxon signed-rank tests)", "",
               "| table | claim | published diff, p | ours diff [95 % CI], p (W+, n non-zero) "
               "| effect size r | verdict |", "|---|---|---|---|---|---|"]
-    tests = test_tables(table)
     for table_id, (frame, r) in tests.items():
         p = PUBLISHED_TESTS[table_id]
         lines.append(

@@ -66,7 +66,11 @@ def generators(seed):
         sequence = np.random.SeedSequence(int(seed))
     else:
         raise ValueError(f"seed must be a non-negative integer or a SeedSequence, got {seed!r}")
-    return tuple(np.random.default_rng(s) for s in sequence.spawn(3))
+    # The children spawn() would give a fresh sequence, derived without mutating ``seed``, so
+    # that one SeedSequence always yields the same three streams.
+    children = (np.random.SeedSequence(sequence.entropy, spawn_key=sequence.spawn_key + (k,),
+                                       pool_size=sequence.pool_size) for k in range(3))
+    return tuple(np.random.default_rng(child) for child in children)
 
 
 def _check_rules(rules):

@@ -1,0 +1,80 @@
+"""Statistics against scipy and hand-computed values."""
+
+import numpy as np
+import pytest
+from scipy import stats as st
+
+from keeperlab import stats as S
+
+
+def test_signed_rank_matches_scipy_exhaustive_permutation():
+    rng = np.random.default_rng(0)
+    for n in (5, 9, 13, 16):
+        x = rng.integers(3, 12, n)
+        y = rng.integers(2, 11, n)
+        ref = st.wilcoxon(x, y, alternative="greater", zero_method="wilcox",
+                          method=st.PermutationMethod(n_resamples=np.inf))
+        statistic, p, n_nonzero = S.signed_rank_greater(x - y)
+        assert statistic == pytest.approx(ref.statistic)
+        assert p == pytest.approx(ref.pvalue)
+        assert n_nonzero == np.count_nonzero(x - y)
+
+
+def test_signed_rank_by_hand():
+    # differences 1, 2, 3 all positive: W+ = 6 is the largest of 2^3 = 8 sign patterns
+    assert S.signed_rank_greater([1, 2, 3]) == (6.0, 1 / 8, 3)
+    # zeros are dropped; differences (1, -1): ranks tie at 1.5; W+ = 1.5, P(W+ >= 1.5) = 3/4
+    assert S.signed_rank_greater([0, 1, -1]) == (1.5, 0.75, 2)
+    assert S.signed_rank_greater([0, 0]) == (0.0, 1.0, 0)
+
+
+def test_signed_rank_matches_scipy_exact_without_ties():
+    d = np.array([1.5, -0.3, 2.2, 3.1, 0.7, -1.1, 4.0, 2.9, 0.2, 1.8])
+    ref = st.wilcoxon(d, alternative="greater", method="exact")
+    assert S.signed_rank_greater(d)[1] == pytest.approx(ref.pvalue)
+
+
+def test_rank_biserial_by_hand():
+    assert S.rank_biserial([1, 2, 3]) == 1.0
+    assert S.rank_biserial([-1, -2]) == -1.0
+    # ranks 1, 2, 3 with signs +, -, +: (1 + 3 - 2) / 6
+    assert S.rank_biserial([1, -2, 3]) == pytest.approx(2 / 6)
+
+
+def test_wilcoxon_greater_reports_everything():
+    x = [10, 12, 9, 11, 13, 12, 10, 11]
+    y = [9, 10, 9, 8, 12, 11, 10, 9]
+    r = S.wilcoxon_greater(x, y)
+    assert r.mean_difference == pytest.approx(np.mean(np.subtract(x, y)))
+    assert r.n == 8 and r.n_nonzero == 6
+    assert r.ci_low <= r.mean_difference <= r.ci_high
+    assert 0 < r.p_value < 0.05
+    assert "exact" in r.method
+    assert S.wilcoxon_greater(x, y) == r  # seeded bootstrap
+
+
+def test_success_summary_by_hand():
+    s = S.success_summary([8, 10, 12], 50)
+    assert (s["AVG"], s["MAX"], s["MIN"], s["STD"]) == (10.0, 12.0, 8.0, 2.0)
+    assert (s["AVG%"], s["STD%"]) == (20.0, 4.0)
+
+
+def test_power_grows_with_the_effect():
+    rng = np.random.default_rng(1)
+    d = rng.integers(-4, 5, 500)
+    small = S.power(d, 0.2, draws=300)
+    large = S.power(d, 3.0, draws=300)
+    assert 0.0 <= small < large <= 1.0
+    assert large > 0.95
+
+
+@pytest.mark.parametrize("call", [
+    lambda: S.success_summary([], 50),
+    lambda: S.success_summary([1, 2], 0),
+    lambda: S.wilcoxon_greater([1, 2], [1]),
+    lambda: S.wilcoxon_greater([1, np.nan], [1, 2]),
+    lambda: S.power([], 1.0),
+])
+def test_bad_inputs(call):
+    with pytest.raises(ValueError):
+        call()
