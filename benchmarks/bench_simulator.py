@@ -14,7 +14,8 @@ import sys
 import tempfile
 import time
 
-WARM = "import time; t = time.perf_counter(); from keeperlab.simulator import warm_up; warm_up(); print(time.perf_counter() - t)"
+WARM = ("import time; t = time.perf_counter(); from keeperlab.simulator import warm_up; "
+        "warm_up(); print(time.perf_counter() - t)")
 PURE = """
 import json, time
 from keeperlab import simulate

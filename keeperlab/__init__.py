@@ -6,8 +6,8 @@ __version__ = "0.1.0"
 
 from .outcomes import Outcome, outcome_counts, success_rate
 from .rules import TrialRules
-from .simulator import KEEPERS, KeeperAction, Simulation, Trial, simulate
 from .sarsa import Convergence, SarsaKeeper, SarsaParams, evaluate, train
+from .simulator import KEEPERS, KeeperAction, Simulation, Trial, simulate
 from .tilecoding import TileCoder
 
 __all__ = [

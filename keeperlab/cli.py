@@ -79,6 +79,48 @@ def build_parser():
                      help="folder that receives data/ and paper/")
     rep.add_argument("--progress", action="store_true", help="show papermill progress bars")
     rep.set_defaults(run=_reproduce)
+
+    sw = commands.add_parser(
+        "sweep",
+        help="a grid of strategies, learner settings and seeds, resumable, in parallel",
+        description="Run one experiment per grid point (strategy x settings x seed) through a "
+                    "serial loop, a process pool (--workers) or a Dask cluster (--scheduler); "
+                    "finished points are stored in --store and skipped on a rerun.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    sw.add_argument("--strategies", nargs="+", default=["agent2d", "random"],
+                    choices=sorted(KEEPERS) + [SARSA], help="strategies to run")
+    sw.add_argument("--experiments", type=_positive_int, default=30,
+                    help="seed indices 0..N-1 per strategy and setting")
+    sw.add_argument("--episodes", type=_positive_int, default=50, help="trials per experiment")
+    sw.add_argument("--seed", type=_non_negative_int, default=0, help="master seed")
+    for axis, kind in (("alpha", float), ("gamma", float), ("lam", float), ("epsilon", float),
+                       ("width", float), ("tilings", int)):
+        sw.add_argument(f"--{axis}", type=kind, nargs="+", default=None,
+                        help=f"values of the Sarsa {axis} to sweep (sarsa only)")
+    sw.add_argument("--store", default="data/sweeps/default",
+                    help="results folder; finished points there are reused")
+    sw.add_argument("--workers", type=_positive_int, default=1,
+                    help="local worker processes (1: serial)")
+    sw.add_argument("--scheduler", default=None,
+                    help="address of a Dask distributed scheduler (overrides --workers)")
+    sw.add_argument("--out", default=None, help="also write all rows to this CSV file")
+    sw.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    sw.add_argument("--json", action="store_true", help="print one JSON object")
+    sw.set_defaults(run=_sweep)
+
+    ren = commands.add_parser(
+        "render",
+        help="draw one trial as an animated GIF",
+        description="Play one trial with a keeper and write it as an animated GIF.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    ren.add_argument("--keeper", choices=["move", "intercept", "agent2d", "noop"],
+                     default="agent2d", help="the keeper's behaviour every cycle")
+    ren.add_argument("--seed", type=_non_negative_int, default=0, help="trial seed")
+    ren.add_argument("--out", required=True, help="GIF file to write")
+    ren.add_argument("--every", type=_positive_int, default=2, help="draw every N-th cycle")
+    ren.set_defaults(run=_render)
     return parser
 
 
@@ -141,6 +183,75 @@ def _reproduce(args):
                            progress=args.progress)
     print(f"wrote {len(written)} files under {args.output} in "
           f"{time.perf_counter() - start:.0f} s")
+    return 0
+
+
+def _executor(args):
+    if args.scheduler:
+        try:
+            from distributed import Client
+        except ImportError:
+            raise SystemExit("keeperlab sweep: error: argument --scheduler needs the 'dask' "
+                             "extra (pip install keeperlab[dask])") from None
+        client = Client(args.scheduler)
+        return client, client.get_executor()
+    if args.workers > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        pool = ProcessPoolExecutor(args.workers)
+        return pool, pool
+    return None, None
+
+
+def _sweep(args):
+    from .store import write_csv
+    from .sweep import AXES, Sweep, grid, run_sweep
+
+    axes = {a: getattr(args, a) for a in AXES if getattr(args, a) is not None}
+    try:
+        points = grid(args.strategies, args.experiments, **axes)
+        sweep = Sweep(episodes=args.episodes, master_seed=args.seed)
+    except ValueError as error:
+        raise SystemExit(f"keeperlab sweep: error: {error}") from None
+    owner, executor = _executor(args)
+    start = time.perf_counter()
+    try:
+        result = run_sweep(points, sweep, store=args.store, executor=executor,
+                           progress=not args.no_progress and not args.json)
+    except ValueError as error:
+        raise SystemExit(f"keeperlab sweep: error: argument --store: {error}") from None
+    finally:
+        if owner is not None:
+            owner.close() if hasattr(owner, "get_executor") else owner.shutdown()
+    seconds = time.perf_counter() - start
+    if args.out:
+        write_csv(args.out, result.table)
+    groups = ["strategy"] + [a for a in AXES if a in result.table.columns]
+    summary = result.table.groupby(groups, dropna=False).success_rate.agg(["mean", "std", "count"])
+    if args.json:
+        print(json.dumps({"points": len(points), "computed": result.computed,
+                          "reused": result.reused, "seconds": seconds,
+                          "summary": _records(summary.reset_index())}))
+        return 0
+    print(f"{len(points)} experiments: {result.computed} run, {result.reused} reused from "
+          f"{args.store}, {seconds:.1f} s")
+    print(summary.to_string())
+    return 0
+
+
+def _records(frame):
+    """Rows as dicts with missing values as None (JSON has no NaN)."""
+    return [{k: (None if isinstance(v, float) and v != v else v) for k, v in row.items()}
+            for row in frame.to_dict("records")]
+
+
+def _render(args):
+    from .figures import episode_gif
+    from .simulator import KeeperAction, record_trial
+
+    states, outcome = record_trial(KeeperAction[args.keeper.upper()], seed=args.seed)
+    path = episode_gif(states, outcome.name, args.out, every=args.every)
+    print(f"{outcome.name} after {len(states) - 1} cycles: wrote {path}")
     return 0
 
 

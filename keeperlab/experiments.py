@@ -29,6 +29,16 @@ STRATEGIES = ("agent2d", "random", SARSA, "move", "intercept")
 OUTCOME_COLUMNS = tuple(o.name for o in TERMINAL_OUTCOMES)
 
 
+def evaluation_seed(master_seed, experiment):
+    """The seed every strategy of ``experiment`` is evaluated with."""
+    return np.random.SeedSequence(master_seed, spawn_key=(experiment, 0))
+
+
+def training_seed(master_seed, training):
+    """The seed Sarsa keeper number ``training`` is trained with."""
+    return np.random.SeedSequence(master_seed, spawn_key=(training, 1))
+
+
 @dataclass(frozen=True)
 class StudySettings:
     """One study: which strategies, how many experiments of how many episodes, the seeds.
@@ -78,10 +88,10 @@ class StudySettings:
         return self.experiments if self.trainings is None else min(self.trainings, self.experiments)
 
     def evaluation_seed(self, experiment):
-        return np.random.SeedSequence(self.master_seed, spawn_key=(experiment, 0))
+        return evaluation_seed(self.master_seed, experiment)
 
     def training_seed(self, training):
-        return np.random.SeedSequence(self.master_seed, spawn_key=(training, 1))
+        return training_seed(self.master_seed, training)
 
     def to_dict(self):
         return {"strategies": list(self.strategies), "experiments": self.experiments,
@@ -94,13 +104,16 @@ class StudySettings:
 class StudyResult:
     """Tidy results: ``table`` has one row per experiment and strategy (outcome counts,
     ``successes``, ``success_rate``); ``curves`` one row per training and window;
-    ``trainings`` one row per training; ``decisions`` the Agent2D flowchart paths taken."""
+    ``trainings`` one row per training; ``decisions`` the Agent2D flowchart paths taken.
+    Wall times stay out of the tables (they go to the provenance records), so that the tables
+    are byte-stable for a seed."""
 
     settings: StudySettings
     table: pd.DataFrame
     curves: pd.DataFrame
     trainings: pd.DataFrame
     decisions: pd.DataFrame
+    training_seconds: float = 0.0
 
     def successes(self, strategy):
         """Successes per experiment of one strategy, in experiment order."""
@@ -111,7 +124,8 @@ class StudyResult:
         return rows.successes.to_numpy()
 
 
-def _row(experiment, strategy, result):
+def experiment_row(experiment, strategy, result):
+    """One tidy row: outcome counts, successes, success rate and mean length."""
     counts = result.counts
     row = {"experiment": experiment, "strategy": strategy, **counts}
     row["successes"] = result.episodes - counts["GOAL"]
@@ -141,7 +155,7 @@ def run_experiment(settings, experiment, keeper=None):
             result = simulate(strategy, settings.episodes, seed, settings.rules)
             if strategy == "agent2d":
                 decisions = result.decisions
-        rows.append(_row(experiment, strategy, result))
+        rows.append(experiment_row(experiment, strategy, result))
     return rows, decisions
 
 
@@ -185,11 +199,11 @@ def run_study(settings, executor=None):
         columns=["training", "window", "episodes", "success_rate"])
     trainings = pd.DataFrame(
         [{"training": j, "episodes": t.episodes, "converged": t.converged,
-          "final_success_rate": t.final_success_rate, "seconds": t.seconds}
-         for j, (_, t) in enumerate(trained)],
-        columns=["training", "episodes", "converged", "final_success_rate", "seconds"])
+          "final_success_rate": t.final_success_rate} for j, (_, t) in enumerate(trained)],
+        columns=["training", "episodes", "converged", "final_success_rate"])
     decisions = pd.DataFrame(decision_rows, columns=["experiment", "path", "count"])
-    return StudyResult(settings, table, curves, trainings, decisions)
+    return StudyResult(settings, table, curves, trainings, decisions,
+                       sum(t.seconds for _, t in trained))
 
 
 def high_power(settings, experiments):
@@ -216,7 +230,7 @@ def run_and_store(settings, high_power_experiments, data_dir, executor=None):
               "decisions": result.decisions}
     for key, frame in frames.items():
         write_with_provenance(data_dir / DATA_FILES[key], frame, settings.to_dict(), seconds,
-                              seeds=seeds)
+                              seeds=seeds, training_seconds=round(result.training_seconds, 3))
     big = high_power(settings, high_power_experiments)
     start = time.perf_counter()
     high = run_study(big, executor)

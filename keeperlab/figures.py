@@ -284,3 +284,54 @@ def trial_snapshot(states, outcome):
     ax.set_title(f"A trial of {len(states)} cycles: {outcome}")
     figure.tight_layout()
     return figure
+
+
+def _draw_trial(ax, states, upto, title):
+    """The half field with the trails of the first ``upto`` states and their positions."""
+    draw_half_field(ax)
+    shown = states[: upto + 1]
+    for name in COLOURS:
+        trail = np.array([_positions(s)[name] for s in shown])
+        ax.plot(trail[:, 0], trail[:, 1], color=COLOURS[name], linewidth=1, alpha=0.6)
+        ax.scatter(*trail[-1], s=60 if name != "ball" else 25, color=COLOURS[name], zorder=3,
+                   label=name)
+    ax.legend(loc="upper left", fontsize=7)
+    ax.set_title(title, fontsize=9)
+
+
+def render_frame(state, dpi=60):
+    """The state drawn on the half field as an RGB array (height, width, 3) of uint8."""
+    figure, ax = plt.subplots(figsize=(5, 5.5), dpi=dpi)
+    _draw_trial(ax, [state], 0, "")
+    figure.tight_layout()
+    figure.canvas.draw()
+    frame = np.asarray(figure.canvas.buffer_rgba())[..., :3].copy()
+    plt.close(figure)
+    return frame
+
+
+def episode_gif(states, outcome, path, every=2, fps=10, dpi=50):
+    """An animated GIF of a trial (every ``every``-th cycle), written atomically."""
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    from .store import write_bytes
+
+    path = Path(path)
+    frames = list(range(0, len(states), every))
+    if frames[-1] != len(states) - 1:
+        frames.append(len(states) - 1)
+    figure, ax = plt.subplots(figsize=(5, 5.5), dpi=dpi)
+
+    def draw(k):
+        ax.clear()
+        final = k == len(states) - 1
+        _draw_trial(ax, states, k, f"cycle {k}" + (f": {outcome}" if final else ""))
+
+    animation = FuncAnimation(figure, draw, frames=frames)
+    temporary = path.with_name(f".{path.stem}.tmp.gif")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    animation.save(temporary, writer=PillowWriter(fps=fps))
+    plt.close(figure)
+    data = temporary.read_bytes()
+    temporary.unlink()
+    return write_bytes(path, data)

@@ -174,7 +174,7 @@ def report_markdown(table, high_power_table, trainings, choices_path="../docs/mo
     lines += ["", "## Claims (one-sided Wilcoxon signed-rank tests)", "",
               "| table | claim | published diff, p | ours diff [95 % CI], p (W+, n non-zero) "
               "| effect size r | verdict |", "|---|---|---|---|---|---|"]
-    for table_id, (frame, r) in tests.items():
+    for table_id, (_, r) in tests.items():
         p = PUBLISHED_TESTS[table_id]
         lines.append(
             f"| {table_id[5:]} | {CLAIMS[table_id]} | {_fmt(p['difference'])}, {p['p']:g} | "
@@ -205,8 +205,8 @@ def report_markdown(table, high_power_table, trainings, choices_path="../docs/mo
         lines += ["## Training", "",
                   f"{len(trainings)} Sarsa keepers, one per experiment; episodes to convergence "
                   f"mean {trainings.episodes.mean():.0f} (min {trainings.episodes.min()}, max "
-                  f"{trainings.episodes.max()}); {int(trainings.converged.sum())} converged; "
-                  f"{trainings.seconds.sum():.1f} s of training in all.", ""]
+                  f"{trainings.episodes.max()}); {int(trainings.converged.sum())} converged "
+                  "(training times are in `data/trainings.json`).", ""]
     lines += ["## Figures", ""]
     for stem, caption in FIGURES.items():
         lines.append(f"- [{caption}](figures/{stem}.png)")

@@ -5,7 +5,15 @@ unknown or misspelt parameters (papermill itself only warns)."""
 from dataclasses import dataclass, field
 from pathlib import Path
 
-REPOSITORY = Path(__file__).resolve().parent.parent
+
+def _project_root():
+    """The checkout keeperlab runs from, or the current folder when it is installed (tox
+    installs a wheel and runs from the project folder)."""
+    checkout = Path(__file__).resolve().parent.parent
+    return checkout if (checkout / "notebooks").is_dir() else Path.cwd()
+
+
+REPOSITORY = _project_root()
 NOTEBOOKS = REPOSITORY / "notebooks"
 
 

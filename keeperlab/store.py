@@ -12,6 +12,8 @@ from pathlib import Path
 
 from . import __version__
 
+_UMASK = os.umask(0)
+os.umask(_UMASK)
 PACKAGES = ("numpy", "numba", "scipy", "pandas", "matplotlib", "seaborn")
 
 
@@ -23,6 +25,7 @@ def write_bytes(path, data):
     try:
         with os.fdopen(handle, "wb") as stream:
             stream.write(data)
+        os.chmod(temporary, 0o666 & ~_UMASK)  # mkstemp makes 0600 files
         os.replace(temporary, path)
     except BaseException:
         if os.path.exists(temporary):
@@ -46,13 +49,17 @@ def write_csv(path, frame, float_format="%.10g"):
 
 
 def git_commit():
-    """The commit of the source tree keeperlab runs from, or None outside a git checkout."""
-    try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).parent,
-                             capture_output=True, text=True, timeout=10)
-    except (OSError, subprocess.SubprocessError):
-        return None
-    return out.stdout.strip() or None if out.returncode == 0 else None
+    """The commit of the checkout keeperlab runs from (or, when installed, of the current
+    folder), or None outside a git checkout."""
+    for folder in (Path(__file__).resolve().parent, Path.cwd()):
+        try:
+            out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=folder,
+                                 capture_output=True, text=True, timeout=10)
+        except (OSError, subprocess.SubprocessError):
+            continue
+        if out.returncode == 0 and out.stdout.strip():
+            return out.stdout.strip()
+    return None
 
 
 def package_versions():

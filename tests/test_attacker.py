@@ -3,13 +3,12 @@
 import math
 
 import numpy as np
+from builders import make_state
 
 from keeperlab import Outcome, TrialRules, simulate
 from keeperlab.kernels import attacker as att
 from keeperlab.kernels import commands as cmd
 from keeperlab.kernels import state as S
-
-from builders import make_state
 
 A = S.ATTACKER
 

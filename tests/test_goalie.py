@@ -3,12 +3,11 @@ situation for every path through the flowchart (spec §4)."""
 
 import numpy as np
 import pytest
+from builders import make_state
 
 from keeperlab.kernels import commands as cmd
 from keeperlab.kernels import goalie as G
 from keeperlab.kernels import state as S
-
-from builders import make_state
 
 
 def test_a_danger_box_uses_the_next_ball_position():

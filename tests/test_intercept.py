@@ -4,12 +4,11 @@ import math
 
 import numpy as np
 import pytest
+from builders import make_state
 
 from keeperlab import constants as C
 from keeperlab.kernels import intercept
 from keeperlab.kernels import state as S
-
-from builders import make_state
 
 
 def naive_reach(ball, vel, pos, pvel, body, radius, max_cycles):

@@ -4,14 +4,13 @@ import math
 
 import numpy as np
 import pytest
+from builders import make_state
 
 from keeperlab import constants as C
 from keeperlab.kernels import commands as cmd
 from keeperlab.kernels import physics
 from keeperlab.kernels import state as S
 from keeperlab.kernels.intercept import DASH_TABLE, dash_cycles
-
-from builders import make_state
 
 A = S.ATTACKER
 K = S.KEEPER

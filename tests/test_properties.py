@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+from builders import make_state
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -10,8 +11,6 @@ from keeperlab import TrialRules
 from keeperlab import constants as C
 from keeperlab.kernels import state as S
 from keeperlab.kernels import trial as kt
-
-from builders import make_state
 
 coordinate_x = st.floats(0.0, 52.0)
 coordinate_y = st.floats(-33.0, 33.0)

@@ -2,13 +2,12 @@
 
 import numpy as np
 import pytest
+from builders import make_state
 
 from keeperlab import TrialRules
 from keeperlab.kernels import referee as R
 from keeperlab.kernels import state as S
 from keeperlab.kernels.trial import new_state
-
-from builders import make_state
 
 
 def analyse_at(state, rules, ball, prev=None):

@@ -89,5 +89,5 @@ def test_a_small_shift_changes_at_most_one_tiling(x, shift):
     y = min(x + step, 1.0)
     before = coder.encode([x]).reshape(4, 8)
     after = coder.encode([y]).reshape(4, 8)
-    changed = sum(not np.array_equal(a, b) for a, b in zip(before, after))
+    changed = sum(not np.array_equal(a, b) for a, b in zip(before, after, strict=True))
     assert changed <= 1

@@ -494,7 +494,8 @@ def best_dribble(state, p):
             kick = math.hypot(vx - state[BVX], vy - state[BVY])
             if kick > rate * MAX_POWER or kick > BALL_ACCEL_MAX or math.hypot(vx, vy) > BALL_SPEED_MAX:
                 continue
-            if math.hypot(state[BX] + vx - cache[0, 0], state[BY] + vy - cache[0, 1]) < KICK_COLLISION_DISTANCE:
+            next_gap = math.hypot(state[BX] + vx - cache[0, 0], state[BY] + vy - cache[0, 1])
+            if next_gap < KICK_COLLISION_DISTANCE:
                 continue
             if goalie_reaches_first(state, p, tx, ty, cycles):
                 continue
@@ -529,9 +530,11 @@ def best_dribble(state, p):
             cycles = 1 + turns + dashes
             vx, vy = kick_velocity_to(state, tx, ty, cycles)
             first = math.hypot(vx, vy)
-            reachable = first <= max_speed_along(state[BVX], state[BVY], accel_max, vx / first, vy / first)
+            reachable = first <= max_speed_along(state[BVX], state[BVY], accel_max, vx / first,
+                                                 vy / first)
+            next_gap = math.hypot(state[BX] + vx - cache[0, 0], state[BY] + vy - cache[0, 1])
             if (reachable
-                    and math.hypot(state[BX] + vx - cache[0, 0], state[BY] + vy - cache[0, 1]) >= KICK_COLLISION_DISTANCE
+                    and next_gap >= KICK_COLLISION_DISTANCE
                     and not goalie_controls_next(state, state[BX] + vx, state[BY] + vy)
                     and not goalie_reaches_first(state, p, tx, ty, cycles)):
                 found += 1

@@ -10,6 +10,7 @@ the ball. ``INTERCEPT`` is ``Body_Intercept2009`` with save_recovery. Global fra
 import math
 
 from ..constants import (
+    CATCHABLE_REACH,
     FORMATION_GOALIE_HOME_X,
     FORMATION_GOALIE_HOME_Y,
     INTERCEPT_MAX_CYCLES,
@@ -18,11 +19,10 @@ from ..constants import (
     PENALTY_AREA_HALF_WIDTH,
     PENALTY_AREA_X,
     PITCH_HALF_LENGTH,
-    CATCHABLE_REACH,
 )
 from . import commands as cmd
-from .jit import kernel
 from .intercept import reach_cycles
+from .jit import kernel
 from .physics import tackle_success_probability
 from .skills import (
     GO_TO_DIR_THRESHOLD,

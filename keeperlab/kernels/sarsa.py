@@ -17,12 +17,12 @@ Traces are kept sparse: those under ``trace_cutoff`` are dropped, as HFO's agent
 
 import numpy as np
 
+from .goalie import N_PATHS
 from .jit import kernel
 from .observation import N_VARIABLES, observe
 from .referee import GOAL, IN_GAME, reset_field
-from .tiles import active_tiles, joint_index
-from .goalie import N_PATHS
 from .state import CYCLE
+from .tiles import active_tiles, joint_index
 from .trial import new_state, step_cycle
 
 # learner vector layout

@@ -13,8 +13,8 @@ import numpy as np
 from . import commands as cmd
 from . import params as rp
 from .attacker import attacker_command
-from .jit import kernel
 from .goalie import N_PATHS, agent2d_goalie_command
+from .jit import kernel
 from .keeper_actions import INTERCEPT, MOVE, keeper_action_command
 from .physics import advance, apply_command, recover_stamina, resolve_collisions
 from .referee import IN_GAME, analyse, reset_field

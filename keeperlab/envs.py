@@ -1,0 +1,170 @@
+"""Gymnasium environment ``keeperlab/Goalkeeper-v0`` (needs the ``gym`` extra).
+
+    import gymnasium, keeperlab.envs
+    env = gymnasium.make("keeperlab/Goalkeeper-v0")
+"""
+
+import math
+
+import gymnasium
+import numpy as np
+from gymnasium import spaces
+
+from . import constants as C
+from .kernels import state as S
+from .kernels import trial as kt
+from .kernels.goalie import N_PATHS
+from .kernels.observation import N_VARIABLES, observe
+from .kernels.referee import IN_GAME, reset_field
+from .kernels.sarsa import reward
+from .outcomes import Outcome
+from .rules import TrialRules
+
+ENV_ID = "keeperlab/Goalkeeper-v0"
+OBSERVATIONS = ("paper", "hfo")
+HFO_FEATURES = 15  # 10 + 6 teammates x 0 + 3 opponents x 1 + 2 (spec §3.2)
+MAX_R = math.hypot(C.PITCH_HALF_LENGTH, 2 * C.PITCH_HALF_WIDTH)  # 85.9 m
+ATTACKER_UNUM = 11
+
+
+def _scale(value, low, high):
+    """HFO's feature scaling: 2 (v - lo) / (hi - lo) - 1 after clipping to [lo, hi]."""
+    value = min(max(value, low), high)
+    return 2.0 * (value - low) / (high - low) - 1.0
+
+
+def hfo_defense_features(state):
+    """HFO's high-level feature vector for a lone goalie (spec §3.2), in its own frame."""
+    own = lambda x, y: (-x, -y)  # noqa: E731
+    kx, ky = own(state[S.KEEPER + S.PX], state[S.KEEPER + S.PY])
+    bx, by = own(state[S.BX], state[S.BY])
+    ax, ay = own(state[S.ATTACKER + S.PX], state[S.ATTACKER + S.PY])
+    body = math.radians(((state[S.KEEPER + S.BODY] + 360.0) % 360.0) - 180.0)
+    x_range, y_range = (-57.75, 5.25), (-37.4, 37.4)
+    goal_dx, goal_dy = -C.PITCH_HALF_LENGTH - kx, -ky
+    posts = [math.atan2(s * C.GOAL_HALF_WIDTH - ky, C.PITCH_HALF_LENGTH - kx) for s in (-1, 1)]
+    kickable = math.hypot(bx - kx, by - ky) <= C.KICKABLE_AREA
+    return np.array([
+        _scale(kx, *x_range), _scale(ky, *y_range), _scale(body, -math.pi, math.pi),
+        _scale(bx, *x_range), _scale(by, *y_range), 1.0 if kickable else -1.0,
+        _scale(math.hypot(goal_dx, goal_dy), 0.0, MAX_R),
+        _scale(math.atan2(goal_dy, goal_dx), -math.pi, math.pi),
+        _scale(abs(posts[1] - posts[0]), 0.0, math.pi),
+        _scale(math.hypot(ax - kx, ay - ky), 0.0, MAX_R),
+        _scale(ax, *x_range), _scale(ay, *y_range), float(ATTACKER_UNUM),
+        1.0, _scale(state[S.KEEPER + S.STAMINA], 0.0, C.STAMINA_MAX),
+    ], dtype=np.float32)
+
+
+class GoalkeeperEnv(gymnasium.Env):
+    """A lone goalkeeper against the Agent2D attacker in a 1v1 HFO trial.
+
+    ## Description
+    keeperlab's simulator of an HFO trial (rcssserver physics, HFO's referee, the Agent2D
+    attacker). The agent is the goalie and picks one of HFO's high-level defense actions.
+
+    ## Action Space
+    ``Discrete(2)``: 0 = MOVE (HFO's Bhv_BasicMove), 1 = INTERCEPT (Body_Intercept).
+
+    ## Observation Space
+    ``observation="paper"``: ``Box(-1, 1, (6,), float32)``, the ball, keeper and attacker
+    x, y normalised as HFO does (the defender's own frame). ``observation="hfo"``: HFO's
+    15 high-level defense features (spec §3.2; feature 12 is the attacker's raw unum, 11).
+
+    ## Rewards
+    +1 when the trial ends in a save (CAPTURED_BY_DEFENSE, OUT_OF_BOUNDS, OUT_OF_TIME),
+    -1 on a GOAL, 0 otherwise (the paper's Table I).
+
+    ## Starting State
+    HFO's resetField: ball x ~ U(0, 10.5), y ~ U(-27.2, 27.2) m at rest; the keeper on the
+    goal-line centre; the attacker placed by ``rules.offense_on_ball``.
+
+    ## Episode End
+    ``terminated`` on HFO's four outcomes (OUT_OF_TIME includes the trial-time limit, so
+    there is no truncation); ``info["outcome"]`` is the outcome's name.
+
+    ## Arguments
+    ``rules`` (:class:`~keeperlab.TrialRules`), ``observation`` ("paper" or "hfo"),
+    ``decision_interval`` (cycles each action is played, default 1), ``render_mode``
+    (None or "rgb_array").
+
+    All randomness comes from ``self.np_random``, handed to the kernels at every call. A
+    seeded ``reset`` starts a fresh sequence of trials; an unseeded one carries the players'
+    body angles over, as HFO does.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(self, rules=None, observation="paper", decision_interval=1, render_mode=None):
+        self.rules = TrialRules() if rules is None else rules
+        if not isinstance(self.rules, TrialRules):
+            raise ValueError(f"rules must be a TrialRules, got {type(self.rules).__name__}")
+        if observation not in OBSERVATIONS:
+            raise ValueError(f"observation must be one of {OBSERVATIONS}, got {observation!r}")
+        if (isinstance(decision_interval, bool) or not isinstance(decision_interval, int)
+                or decision_interval < 1):
+            raise ValueError(f"decision_interval must be an integer >= 1, got "
+                             f"{decision_interval!r}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be None or one of "
+                             f"{self.metadata['render_modes']}, got {render_mode!r}")
+        self.observation = observation
+        self.decision_interval = decision_interval
+        self.render_mode = render_mode
+        self.action_space = spaces.Discrete(2)
+        if observation == "paper":
+            self.observation_space = spaces.Box(-1.0, 1.0, (N_VARIABLES,), np.float32)
+        else:
+            high = np.ones(HFO_FEATURES, dtype=np.float32)
+            high[12] = ATTACKER_UNUM
+            self.observation_space = spaces.Box(-2.0 * np.ones(HFO_FEATURES, np.float32), high,
+                                                dtype=np.float32)
+        self._rules = self.rules.to_array()
+        self._state = kt.new_state()
+        self._commands = np.zeros((2, 3))
+        self._decisions = np.zeros(N_PATHS, dtype=np.int64)
+        self._buffer = np.zeros(N_VARIABLES)
+
+    def _observe(self):
+        if self.observation == "hfo":
+            return hfo_defense_features(self._state)
+        observe(self._state, self._buffer)
+        return self._buffer.astype(np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        """A new trial. Without a seed the players keep their body angles from the last trial
+        (as HFO's server does); a seed starts afresh, as a new server run would, so that a
+        seeded reset depends on nothing before it."""
+        super().reset(seed=seed)
+        if seed is not None:
+            self._state = kt.new_state()
+        reset_field(self._state, self._rules, self.np_random)
+        return self._observe(), {"outcome": Outcome.IN_GAME.name}
+
+    def step(self, action):
+        if not self.action_space.contains(action):
+            raise ValueError(f"action must be 0 (MOVE) or 1 (INTERCEPT), got {action!r}")
+        outcome = IN_GAME
+        for _ in range(self.decision_interval):
+            outcome = kt.step_cycle(self._state, self._rules, int(action), self.np_random,
+                                    self._commands, self._decisions)
+            if outcome != IN_GAME:
+                break
+        terminated = outcome != IN_GAME
+        return (self._observe(), float(reward(outcome)), terminated, False,
+                {"outcome": Outcome(outcome).name, "cycle": int(self._state[S.CYCLE])})
+
+    def render(self):
+        if self.render_mode == "rgb_array":
+            from .figures import render_frame
+
+            return render_frame(self._state)
+        return None
+
+
+def register():
+    if ENV_ID not in gymnasium.registry:
+        gymnasium.register(id=ENV_ID, entry_point="keeperlab.envs:GoalkeeperEnv")
+
+
+register()
