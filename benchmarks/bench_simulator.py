@@ -49,7 +49,7 @@ def main():
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
 
-    from keeperlab import KEEPERS, simulate
+    from keeperlab import KEEPERS, Convergence, simulate, train
     from keeperlab.simulator import warm_up
 
     cold, warm = compile_seconds()
@@ -67,6 +67,12 @@ def main():
     for experiment in range(30):
         simulate("random", episodes=50, seed=experiment)
     report["study_30x50_random_seconds"] = time.perf_counter() - start
+    train(seed=0, convergence=Convergence(max_episodes=20, min_episodes=10))  # compile/load
+    _, training = train(seed=1)
+    report["training_seconds"] = training.seconds
+    report["training_episodes"] = training.episodes
+    report["agent2d_over_random_speed"] = (report["keepers"]["agent2d"]["cycles_per_second"]
+                                           / report["keepers"]["random"]["cycles_per_second"])
     python_rate = pure_python(3)
     report["pure_python_cycles_per_second"] = python_rate
     report["jit_over_pure_python"] = report["keepers"]["random"]["cycles_per_second"] / python_rate
@@ -78,6 +84,9 @@ def main():
         print(f"{keeper:>10}: {row['cycles_per_second']:>10,.0f} cycles/s "
               f"{row['trials_per_second']:>8,.0f} trials/s  success {row['success_rate']:.3f}")
     print(f"30 x 50 study (random keeper): {report['study_30x50_random_seconds']:.2f} s")
+    print(f"agent2d / random speed: {report['agent2d_over_random_speed']:.2f}")
+    print(f"Sarsa training: {report['training_episodes']} episodes in "
+          f"{report['training_seconds']:.2f} s")
     print(f"pure Python: {python_rate:,.0f} cycles/s; numba is {report['jit_over_pure_python']:,.0f}x faster")
 
 

@@ -210,6 +210,8 @@ def report_markdown(table, high_power_table, trainings, choices_path="../docs/mo
     lines += ["## Figures", ""]
     for stem, caption in FIGURES.items():
         lines.append(f"- [{caption}](figures/{stem}.png)")
+    lines += ["- Episodes: [a goal](figures/episode-goal.gif), "
+              "[a save](figures/episode-save.gif)"]
     lines += ["", "## Choices where the paper is silent", "",
               "- Sarsa(lambda): lambda = 0.9 and epsilon = 0.1 (the HFO Sarsa work the paper "
               "cites), replacing traces, alpha divided by the active features, a decision "

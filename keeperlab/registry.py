@@ -53,6 +53,9 @@ ARTEFACTS = (
              outputs=tuple(f"paper/figures/{s}.png" for s in (
                  "fig2-trial-snapshot", "fig4-tile-coding", "fig5-state-variables",
                  "fig6-normalisation", "fig7-paper-tiles", "fig9-goalie-flowchart"))),
+    Artefact("episodes", "episodes.ipynb", "animated GIFs of a goal and a save",
+             full={"first_seed": 0}, smoke={"first_seed": 0},
+             outputs=("paper/figures/episode-goal.gif", "paper/figures/episode-save.gif")),
     Artefact("report", "report.ipynb", "the reproduction report paper/README.md",
              full={}, smoke={}, outputs=("paper/README.md",)),
 )

@@ -33,7 +33,7 @@ from .kernels.jit import source_fingerprint
 from .rules import TrialRules
 from .sarsa import Convergence, SarsaParams, evaluate, train
 from .simulator import KEEPERS, simulate
-from .store import write_json
+from .store import write_text
 from .tilecoding import TileCoder
 
 LEARNER_AXES = ("alpha", "gamma", "lam", "epsilon")
@@ -165,7 +165,8 @@ class ResultStore:
         return row
 
     def save(self, key, row):
-        write_json(self.path(key), {"key": key, "row": row})
+        """Atomically; the row keeps its column order (floats round-trip exactly)."""
+        write_text(self.path(key), json.dumps({"key": key, "row": row}) + "\n")
 
     def check(self):
         """Files in the folder that are not readable JSON records (corrupt or stray)."""

@@ -55,17 +55,24 @@ def test_stepping_api_matches_the_compiled_trial_loop(keeper, action):
 
 PURE_PYTHON_RUN = """
 import json
-from keeperlab import simulate
-r = simulate("random", episodes=2, seed=3)
-print(json.dumps([r.outcomes.tolist(), r.cycles.tolist()]))
+from keeperlab import SarsaKeeper, SarsaParams, evaluate, simulate
+out = {}
+for keeper in ("move", "intercept", "random", "agent2d", "noop"):
+    r = simulate(keeper, episodes=2, seed=3)
+    out[keeper] = [r.outcomes.tolist(), r.cycles.tolist(), r.decisions.tolist()]
+for representation in ("tiles", "table"):
+    keeper = SarsaKeeper(params=SarsaParams(representation=representation))
+    r = evaluate(keeper, episodes=2, seed=3, learn=True, epsilon=0.1)
+    out["sarsa-" + representation] = [r.outcomes.tolist(), r.cycles.tolist(),
+                                      float(abs(keeper.weights).sum())]
+print(json.dumps(out))
 """
 
 
-def test_pure_python_kernels_match_the_compiled_run():
-    compiled = simulate("random", episodes=2, seed=3)
+def test_pure_python_kernels_match_the_compiled_run_for_every_keeper():
+    compiled = subprocess.run([sys.executable, "-c", PURE_PYTHON_RUN], check=True,
+                              capture_output=True, text=True, timeout=600).stdout
     env = dict(os.environ, NUMBA_DISABLE_JIT="1")
-    out = subprocess.run([sys.executable, "-c", PURE_PYTHON_RUN], env=env, check=True,
-                         capture_output=True, text=True, timeout=600).stdout
-    outcomes, cycles = json.loads(out)
-    assert outcomes == compiled.outcomes.tolist()
-    assert cycles == compiled.cycles.tolist()
+    pure = subprocess.run([sys.executable, "-c", PURE_PYTHON_RUN], env=env, check=True,
+                          capture_output=True, text=True, timeout=600).stdout
+    assert json.loads(pure) == json.loads(compiled)
