@@ -142,3 +142,17 @@ def test_unreadable_weights_file(tmp_path):
 def test_weights_shape_is_checked():
     with pytest.raises(ValueError, match="weights"):
         SarsaKeeper(coder=TileCoder.paper(), weights=np.zeros((2, 3)))
+
+
+@pytest.mark.parametrize("slots", [24, 100])
+def test_features_are_exactly_the_active_tiles(slots):
+    coder = TileCoder.paper()
+    low, width, offsets, ranks, radix = coder.arrays()
+    rng = np.random.default_rng(4)
+    for _ in range(200):
+        obs = rng.uniform(-1, 1, 6)
+        out = np.full(slots, 7, dtype=np.int64)  # stale scratch must not leak in
+        m = ks.features(obs, low, width, offsets, 1, ranks, radix, ks.TILES, out)
+        assert sorted(out[:m].tolist()) == sorted(coder.active(obs).tolist())
+        m = ks.features(obs, low, width, offsets, 1, ranks, radix, ks.TABLE, out)
+        assert m == 1 and out[0] == coder.joint_index(obs)

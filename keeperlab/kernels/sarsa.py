@@ -42,7 +42,7 @@ def features(obs, low, width, offsets, tiles, ranks, radix, representation, out)
         return 1
     active_tiles(obs, low, width, offsets, tiles, out)
     count = 0
-    for k in range(out.shape[0]):
+    for k in range(offsets.size):  # one slot per variable and tiling; the rest is scratch
         if out[k] >= 0:
             out[count] = out[k]
             count += 1
@@ -198,10 +198,13 @@ def sarsa_episode(state, rules, coder_low, coder_width, coder_offsets, coder_til
 
 
 @kernel
-def _buffers(weights):
-    n_variables = N_VARIABLES
-    return (new_traces(weights.size), np.zeros(n_variables),
-            np.zeros(n_variables * 64, dtype=np.int64), np.zeros(n_variables * 64, dtype=np.int64))
+def _scratch(weights, coder_offsets):
+    """Buffers of a run: state, commands, flowchart counts, traces, observation, and the
+    active features of S and S' (one slot per variable and tiling)."""
+    slots = max(1, coder_offsets.size)
+    return (new_state(), np.zeros((2, 3)), np.zeros(N_PATHS, dtype=np.int64),
+            new_traces(weights.size), np.zeros(N_VARIABLES), np.zeros(slots, dtype=np.int64),
+            np.zeros(slots, dtype=np.int64))
 
 
 @kernel
@@ -209,10 +212,8 @@ def sarsa_run(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, 
               learner, episodes, learn, placement_rng, world_rng, policy_rng):
     """``episodes`` consecutive trials of the Sarsa keeper (``weights`` updated in place when
     ``learn``); returns outcomes and trial lengths."""
-    state = new_state()
-    commands = np.zeros((2, 3))
-    decisions = np.zeros(N_PATHS, dtype=np.int64)
-    traces, obs, active, next_active = _buffers(weights)
+    state, commands, decisions, traces, obs, active, next_active = _scratch(weights,
+                                                                           coder_offsets)
     outcomes = np.zeros(episodes, dtype=np.int64)
     cycles = np.zeros(episodes, dtype=np.int64)
     for e in range(episodes):
@@ -231,10 +232,8 @@ def sarsa_train(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks
     appended to the curve; the run has converged once the cumulative mean of the curve moved
     by less than ``tolerance`` at each of the last ``patience`` windows and at least
     ``min_episodes`` were played. Returns (outcomes, cycles, curve, episodes, converged)."""
-    state = new_state()
-    commands = np.zeros((2, 3))
-    decisions = np.zeros(N_PATHS, dtype=np.int64)
-    traces, obs, active, next_active = _buffers(weights)
+    state, commands, decisions, traces, obs, active, next_active = _scratch(weights,
+                                                                           coder_offsets)
     outcomes = np.zeros(max_episodes, dtype=np.int64)
     cycles = np.zeros(max_episodes, dtype=np.int64)
     curve = np.zeros(max_episodes // window)
