@@ -145,7 +145,9 @@ def learn_step(weights, traces, action, active, m, r, terminal, next_q, learner)
     delta = r - q_value(weights, action, active, m)
     if not terminal:
         delta += learner[GAMMA] * next_q
-    apply_traces(weights.reshape(-1), pair, value, count, learner[ALPHA] / m * delta)
+    # alpha / m, the step per active feature; a state no tiling covers (m = 0) still updates
+    # the traces of the states before it, with the plain alpha
+    apply_traces(weights.reshape(-1), pair, value, count, learner[ALPHA] / max(m, 1) * delta)
     if not terminal:
         decay_traces(slot, pair, value, count, learner[GAMMA] * learner[LAMBDA], learner[CUTOFF])
 
