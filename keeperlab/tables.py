@@ -14,11 +14,6 @@ def summary_table(successes, episodes):
     return pd.DataFrame([{k: f"{s[k]:.2f} ({s[k + '%']:.2f}%)" for k in ("AVG", "MAX", "MIN", "STD")}])
 
 
-def summary_numbers(successes, episodes):
-    """The numbers behind :func:`summary_table`, unformatted."""
-    return pd.DataFrame([success_summary(successes, episodes)])
-
-
 def hypothesis_table(better, worse, better_name, worse_name, seed=0):
     """Tables VI, VIII: the means, their difference and the one-sided p-value, plus what the
     paper leaves out (statistic, n without zero differences, method, CI, effect size)."""

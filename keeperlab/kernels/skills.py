@@ -8,7 +8,6 @@ import math
 from ..constants import (
     DASH_POWER_RATE,
     INERTIA_MOMENT,
-    INTERCEPT_MAX_CYCLES,
     MAX_MOMENT,
     MAX_POWER,
     PLAYER_DECAY,
@@ -23,7 +22,6 @@ from .intercept import (
     ball_position_after,
     ball_rest_position,
     player_travel_factor,
-    reach_cycles,
 )
 from .jit import kernel
 from .state import BODY, BX, BY, EFFORT, PVX, PVY, PX, PY, RECOVERY, STAMINA
@@ -114,19 +112,12 @@ def go_to_point(state, p, tx, ty, tolerance, max_power, dir_threshold, back_ok, 
 
 
 @kernel
-def intercept(state, p, radius, command):
-    """librcsc ``Body_Intercept`` (simplified, spec §3.1): go to the earliest point at which the
-    reach model says the ball can be controlled with ``radius``; to the ball's rest point when
-    no such point exists within 100 cycles; just turn to the ball when it will come within
-    reach without dashing. Returns the reach cycle used."""
-    n = reach_cycles(state, p, radius, INTERCEPT_MAX_CYCLES)
-    intercept_at(state, p, radius, n, command)
-    return n
-
-
-@kernel
 def intercept_at(state, p, radius, n, command):
-    """:func:`intercept` with the reach cycle ``n`` already computed."""
+    """librcsc ``Body_Intercept`` (simplified, spec §3.1), given the player's reach cycle
+    ``n`` (:func:`~keeperlab.kernels.intercept.reach_cycles`): go to the ball's predicted
+    position at n, the earliest point the ball can be controlled with ``radius``; to the
+    ball's rest point when there is none within 100 cycles; just turn to the ball when it
+    will come within reach without dashing."""
     if n == UNREACHABLE:
         tx, ty = ball_rest_position(state)
     else:
