@@ -77,7 +77,7 @@ def build_parser():
                      help="run only this artefact's notebook (repeatable)")
     rep.add_argument("--output", default=str(REPOSITORY),
                      help="folder that receives data/ and paper/")
-    rep.add_argument("--progress", action="store_true", help="show papermill progress bars")
+    rep.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     rep.set_defaults(run=_reproduce)
 
     sw = commands.add_parser(
@@ -180,7 +180,7 @@ def _train(args):
 def _reproduce(args):
     start = time.perf_counter()
     written = run_registry(only=args.only, smoke=args.smoke, output_dir=args.output,
-                           progress=args.progress)
+                           progress=not args.no_progress)
     print(f"wrote {len(written)} files under {args.output} in "
           f"{time.perf_counter() - start:.0f} s")
     return 0

@@ -14,9 +14,10 @@ from . import constants as C
 from .kernels import state as S
 from .kernels import trial as kt
 from .kernels.goalie import N_PATHS
-from .kernels.observation import N_VARIABLES, observe
+from .kernels.observation import N_VARIABLES
+from .kernels.perception import perceive
 from .kernels.referee import IN_GAME, reset_field
-from .kernels.sarsa import reward
+from .kernels.sarsa import keeper_observation, reward
 from .outcomes import Outcome
 from .rules import TrialRules
 
@@ -127,8 +128,12 @@ class GoalkeeperEnv(gymnasium.Env):
 
     def _observe(self):
         if self.observation == "hfo":
-            return hfo_defense_features(self._state)
-        observe(self._state, self._buffer)
+            state = self._state
+            if self.rules.vision:
+                state = np.empty_like(self._state)
+                perceive(self._state, S.KEEPER, state)
+            return hfo_defense_features(state)
+        keeper_observation(self._state, self._rules, self._buffer)
         return self._buffer.astype(np.float32)
 
     def reset(self, *, seed=None, options=None):

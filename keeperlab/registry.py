@@ -5,6 +5,8 @@ unknown or misspelt parameters (papermill itself only warns)."""
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from tqdm import tqdm
+
 
 def _project_root():
     """The checkout keeperlab runs from, or the current folder when it is installed (tox
@@ -79,8 +81,8 @@ def check_parameters(artefact, parameters):
 
 def run(only=None, smoke=False, output_dir=REPOSITORY, overrides=None, progress=False):
     """Execute the notebooks (all, or the ids in ``only``) in registry order into
-    ``output_dir``; executed notebooks go to ``output_dir/paper/notebooks``. Returns the
-    output files written."""
+    ``output_dir``; executed notebooks go to ``output_dir/paper/notebooks``. ``progress``
+    shows a bar over the notebooks. Returns the output files written."""
     import papermill
 
     ids = list(only) if only else [a.id for a in ARTEFACTS]
@@ -89,9 +91,8 @@ def run(only=None, smoke=False, output_dir=REPOSITORY, overrides=None, progress=
         raise ValueError(f"only must name artefacts from {list(BY_ID)}, got {unknown}")
     output_dir = Path(output_dir).resolve()
     written = []
-    for artefact in ARTEFACTS:
-        if artefact.id not in ids:
-            continue
+    chosen = [a for a in ARTEFACTS if a.id in ids]
+    for artefact in tqdm(chosen, disable=not progress, unit="notebook", desc="reproduce"):
         parameters = dict(artefact.smoke if smoke else artefact.full)
         parameters.update((overrides or {}).get(artefact.id, {}))
         parameters["output_dir"] = str(output_dir)
@@ -100,7 +101,7 @@ def run(only=None, smoke=False, output_dir=REPOSITORY, overrides=None, progress=
         executed.parent.mkdir(parents=True, exist_ok=True)
         papermill.execute_notebook(str(NOTEBOOKS / artefact.notebook), str(executed),
                                    parameters=parameters, cwd=str(NOTEBOOKS),
-                                   progress_bar=progress, kernel_name="python3")
+                                   progress_bar=False, kernel_name="python3")
         missing = [o for o in artefact.outputs if not (output_dir / o).exists()]
         if missing:
             raise RuntimeError(f"notebook {artefact.notebook} did not write {missing}")

@@ -27,6 +27,9 @@ class TrialRules:
         noise: rcssserver's actuator and movement noise; False is HFO ``--deterministic``.
         carry_body_angle: players keep their body angle across trials as the server's
             ``place()`` does (True); False resets them to their connection angles each trial.
+        vision: agents decide on rcssserver's quantised vision of the ball and the other
+            player (:mod:`keeperlab.kernels.perception`) instead of the full state (False,
+            the default; HFO's players see through noisy vision, a simplification).
     """
 
     ball_x_min: float = 0.0
@@ -38,6 +41,7 @@ class TrialRules:
     trial_time: int = 1000
     noise: bool = True
     carry_body_angle: bool = True
+    vision: bool = False
 
     def __post_init__(self):
         for name in ("ball_x_min", "ball_x_max", "ball_y_min", "ball_y_max"):
@@ -58,7 +62,7 @@ class TrialRules:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
                 raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
-        for name in ("noise", "carry_body_angle"):
+        for name in ("noise", "carry_body_angle", "vision"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
 
@@ -74,6 +78,7 @@ class TrialRules:
         values[rp.TRIAL_TIME] = self.trial_time
         values[rp.NOISE] = 1.0 if self.noise else 0.0
         values[rp.CARRY_BODY_ANGLE] = 1.0 if self.carry_body_angle else 0.0
+        values[rp.VISION] = 1.0 if self.vision else 0.0
         return values
 
     def to_dict(self):

@@ -9,4 +9,5 @@ UNTOUCHED_TIME = 5  # cycles, HFO --untouched-time
 TRIAL_TIME = 6  # cycles, HFO --frames-per-trial
 NOISE = 7  # 1.0 rcssserver noise, 0.0 HFO --deterministic
 CARRY_BODY_ANGLE = 8  # 1.0: players keep their body angle across trials, as place() does
-PARAMS_SIZE = 9
+VISION = 9  # 1.0: agents decide on rcssserver's quantised vision; 0.0 full state
+PARAMS_SIZE = 10

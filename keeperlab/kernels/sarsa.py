@@ -20,8 +20,10 @@ import numpy as np
 from .goalie import N_PATHS
 from .jit import kernel
 from .observation import N_VARIABLES, observe
+from .params import VISION
+from .perception import perceive
 from .referee import GOAL, IN_GAME, reset_field
-from .state import CYCLE
+from .state import CYCLE, KEEPER
 from .tiles import active_tiles, joint_index
 from .trial import new_state, step_cycle
 
@@ -47,6 +49,17 @@ def features(obs, low, width, offsets, tiles, ranks, radix, representation, out)
             out[count] = out[k]
             count += 1
     return count
+
+
+@kernel
+def keeper_observation(state, rules, obs):
+    """The six state variables as the keeper perceives them (see ``TrialRules.vision``)."""
+    if rules[VISION] > 0.0:
+        seen = np.empty_like(state)
+        perceive(state, KEEPER, seen)
+        observe(seen, obs)
+    else:
+        observe(state, obs)
 
 
 @kernel
@@ -173,7 +186,7 @@ def sarsa_episode(state, rules, coder_low, coder_width, coder_offsets, coder_til
     epsilon = learner[EPSILON]
     interval = int(learner[INTERVAL])
     reset_field(state, rules, placement_rng)
-    observe(state, obs)
+    keeper_observation(state, rules, obs)
     m = features(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
                  representation, active)
     action = epsilon_greedy(weights, active, m, epsilon, policy_rng)
@@ -184,7 +197,7 @@ def sarsa_episode(state, rules, coder_low, coder_width, coder_offsets, coder_til
         m_next = 0
         next_action = 0
         if not terminal:
-            observe(state, obs)
+            keeper_observation(state, rules, obs)
             m_next = features(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks,
                               radix, representation, next_active)
             next_action = epsilon_greedy(weights, next_active, m_next, epsilon, policy_rng)

@@ -16,9 +16,10 @@ from .attacker import attacker_command
 from .goalie import N_PATHS, agent2d_goalie_command
 from .jit import kernel
 from .keeper_actions import INTERCEPT, MOVE, keeper_action_command
+from .perception import perceive
 from .physics import advance, apply_command, recover_stamina, resolve_collisions
 from .referee import IN_GAME, analyse, reset_field
-from .state import ATTACKER, CYCLE, KEEPER, STATE_SIZE
+from .state import ATTACKER, CYCLE, INTENTION, KEEPER, STATE_SIZE
 
 # keeper behaviours a cycle understands: the two HFO actions, standing still, and the
 # Agent2D goalkeeper
@@ -46,6 +47,22 @@ def keeper_command(state, behaviour, command):
 
 
 @kernel
+def decide(state, rules, behaviour, commands):
+    """Both agents' body commands for this cycle, each decided on what it perceives: the full
+    state, or with ``rules[VISION]`` rcssserver's quantised vision (the attacker's queued
+    intention is carried back into the true state). Returns the keeper's flowchart path."""
+    if rules[rp.VISION] > 0.0:
+        seen = np.empty_like(state)
+        perceive(state, ATTACKER, seen)
+        attacker_command(seen, commands[0])
+        state[INTENTION:] = seen[INTENTION:]
+        perceive(state, KEEPER, seen)
+        return keeper_command(seen, behaviour, commands[1])
+    attacker_command(state, commands[0])
+    return keeper_command(state, behaviour, commands[1])
+
+
+@kernel
 def step_cycle(state, rules, behaviour, world_rng, commands, decisions):
     """Advance the trial one cycle with the keeper playing ``behaviour``; returns the outcome.
 
@@ -54,8 +71,7 @@ def step_cycle(state, rules, behaviour, world_rng, commands, decisions):
     Agent2D flowchart paths taken.
     """
     noise = rules[rp.NOISE]
-    attacker_command(state, commands[0])
-    path = keeper_command(state, behaviour, commands[1])
+    path = decide(state, rules, behaviour, commands)
     if path >= 0:
         decisions[path] += 1
     apply_command(state, ATTACKER, commands[0], world_rng, noise)

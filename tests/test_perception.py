@@ -1,0 +1,48 @@
+"""rcssserver's quantised vision (TrialRules.vision)."""
+
+import math
+
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
+
+from keeperlab import TrialRules, simulate
+from keeperlab.kernels import perception as P
+from keeperlab.kernels import state as S
+
+from builders import make_state
+
+
+@given(x=st.floats(-60, 60), y=st.floats(-40, 40))
+def test_seen_distance_within_5_percent_and_direction_within_half_a_degree(x, y):
+    d = math.hypot(x, y)
+    sx, sy = P.seen_position(0.0, 0.0, x, y)
+    seen = math.hypot(sx, sy)
+    if d > 1.0:
+        assert abs(seen - d) <= 0.052 * d + 0.05
+        error = abs((math.degrees(math.atan2(sy, sx) - math.atan2(y, x)) + 180) % 360 - 180)
+        assert error <= 0.5 + 1e-9
+
+
+def test_quantisation_is_deterministic_and_stepwise():
+    assert P.seen_position(0.0, 0.0, 10.0, 0.0) == P.seen_position(0.0, 0.0, 10.0, 0.0)
+    assert P.seen_position(1.0, 2.0, 1.0, 2.0) == (1.0, 2.0)
+    # nearby distances fall into the same log bin
+    assert P.seen_position(0, 0, 20.0, 0)[0] == P.seen_position(0, 0, 20.3, 0)[0]
+
+
+def test_perceive_moves_only_what_the_viewer_sees():
+    state = make_state(ball=(10.3, 4.4), attacker=(3.1, -2.2, 0.0), keeper=(40.7, 9.9, 180.0))
+    seen = np.empty_like(state)
+    P.perceive(state, S.ATTACKER, seen)
+    changed = np.flatnonzero(seen != state)
+    assert set(changed) <= {S.BX, S.BY, S.KEEPER + S.PX, S.KEEPER + S.PY}
+    assert seen[S.ATTACKER + S.PX] == state[S.ATTACKER + S.PX]
+
+
+def test_vision_changes_play_but_stays_reproducible():
+    full = simulate("agent2d", episodes=40, seed=2)
+    seen = simulate("agent2d", episodes=40, seed=2, rules=TrialRules(vision=True))
+    again = simulate("agent2d", episodes=40, seed=2, rules=TrialRules(vision=True))
+    assert not np.array_equal(full.cycles, seen.cycles)
+    np.testing.assert_array_equal(seen.cycles, again.cycles)
