@@ -54,12 +54,15 @@ def success_boxplot(table, strategies, title):
     return figure
 
 
-def training_curve(curves):
+def training_curve(curves, min_trainings=5):
     """Fig 11: success rate of each 10-episode window during training, mean over the
-    trainings with the 10-90 % band (trainings that already stopped drop out)."""
+    trainings with the 10-90 % band; trainings that already stopped drop out, and windows
+    that fewer than ``min_trainings`` (or, with fewer trainings, all of them) reached are not
+    drawn."""
     grouped = curves.groupby("episodes").success_rate
     summary = pd.DataFrame({"mean": grouped.mean(), "low": grouped.quantile(0.1),
                             "high": grouped.quantile(0.9), "n": grouped.size()}).reset_index()
+    summary = summary[summary.n >= min(min_trainings, curves.training.nunique())]
     figure, ax = plt.subplots(figsize=(7, 4))
     ax.fill_between(summary.episodes, summary.low, summary.high, color="#1f77b4", alpha=0.25,
                     linewidth=0, label="10-90 % of trainings")

@@ -137,7 +137,8 @@ def _fmt(value, digits=2):
     return f"{value:.{digits}f}"
 
 
-def report_markdown(table, high_power_table, trainings, choices_path="../docs/modelling.md"):
+def report_markdown(table, high_power_table, trainings, curves=None,
+                    choices_path="../docs/modelling.md"):
     """The reproduction report: every published number beside ours, with verdicts."""
     episodes = episodes_of(table)
     experiments = table.experiment.nunique()
@@ -206,7 +207,15 @@ def report_markdown(table, high_power_table, trainings, choices_path="../docs/mo
                   f"{len(trainings)} Sarsa keepers, one per experiment; episodes to convergence "
                   f"mean {trainings.episodes.mean():.0f} (min {trainings.episodes.min()}, max "
                   f"{trainings.episodes.max()}); {int(trainings.converged.sum())} converged "
-                  "(training times are in `data/trainings.json`).", ""]
+                  "(training times are in `data/trainings.json`)."]
+        if curves is not None and len(curves):
+            first = curves[curves.window == 0].success_rate.mean()
+            last = curves.loc[curves.groupby("training").window.idxmax()].success_rate.mean()
+            lines.append(f"The success rate in the first 10-episode window averaged {first:.2f} "
+                         f"over the trainings, in the last one {last:.2f} (exploring with "
+                         "epsilon = 0.1): with a decision every cycle and gamma = 0.9, the "
+                         "reward at a trial's end reaches back only a few dozen cycles.")
+        lines.append("")
     lines += ["## Figures", ""]
     for stem, caption in FIGURES.items():
         lines.append(f"- [{caption}](figures/{stem}.png)")

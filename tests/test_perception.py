@@ -3,14 +3,13 @@
 import math
 
 import numpy as np
+from builders import make_state
 from hypothesis import given
 from hypothesis import strategies as st
 
 from keeperlab import TrialRules, simulate
 from keeperlab.kernels import perception as P
 from keeperlab.kernels import state as S
-
-from builders import make_state
 
 
 @given(x=st.floats(-60, 60), y=st.floats(-40, 40))
