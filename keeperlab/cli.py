@@ -179,8 +179,11 @@ def _train(args):
 
 def _reproduce(args):
     start = time.perf_counter()
-    written = run_registry(only=args.only, smoke=args.smoke, output_dir=args.output,
-                           progress=not args.no_progress)
+    try:
+        written = run_registry(only=args.only, smoke=args.smoke, output_dir=args.output,
+                               progress=not args.no_progress)
+    except ValueError as error:
+        raise SystemExit(f"keeperlab reproduce: error: {error}") from None
     print(f"wrote {len(written)} files under {args.output} in "
           f"{time.perf_counter() - start:.0f} s")
     return 0

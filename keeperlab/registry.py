@@ -89,6 +89,10 @@ def run(only=None, smoke=False, output_dir=REPOSITORY, overrides=None, progress=
     unknown = [i for i in ids if i not in BY_ID]
     if unknown:
         raise ValueError(f"only must name artefacts from {list(BY_ID)}, got {unknown}")
+    missing = [a.notebook for a in ARTEFACTS if a.id in ids and not (NOTEBOOKS / a.notebook).exists()]
+    if missing:
+        raise ValueError(f"notebooks {missing} not found in {NOTEBOOKS}: run keeperlab reproduce "
+                         "from the keeperlab checkout")
     output_dir = Path(output_dir).resolve()
     written = []
     chosen = [a for a in ARTEFACTS if a.id in ids]

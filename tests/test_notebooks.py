@@ -58,3 +58,9 @@ def test_registry_parameters_match_the_notebooks():
         declared = registry.notebook_parameters(artefact)
         assert set(artefact.full) | {"output_dir"} == declared
         assert set(artefact.smoke) <= declared
+
+
+def test_missing_notebooks_folder_is_an_error(monkeypatch, tmp_path):
+    monkeypatch.setattr(registry, "NOTEBOOKS", tmp_path / "nowhere")
+    with pytest.raises(ValueError, match="not found"):
+        registry.run(only=["report"], output_dir=tmp_path)
