@@ -357,17 +357,17 @@ def goalie_reaches_first(state, p, tx, ty, self_step):
     k = KEEPER
     gx = state[k + PX]
     gy = state[k + PY]
-    ux, uy = unit_deg(direction_deg(tx - state[BX], ty - state[BY]))
-    rel_x = (gx - state[BX]) * ux + (gy - state[BY]) * uy
-    if rel_x < -4.0:
-        return False  # far behind the ball: ignored
     control = CATCHABLE_REACH if in_penalty_area(tx, ty) else KICKABLE_AREA
     f = player_travel_factor(self_step)
     ox = gx + state[k + PVX] * f
     oy = gy + state[k + PVY] * f
     target_dist = math.hypot(tx - ox, ty - oy)
     if target_dist > PLAYER_REAL_SPEED_MAX * self_step + control:
-        return False
+        return False  # too far to matter (tested first: it needs no trigonometry)
+    ux, uy = unit_deg(direction_deg(tx - state[BX], ty - state[BY]))
+    rel_x = (gx - state[BX]) * ux + (gy - state[BY]) * uy
+    if rel_x < -4.0:
+        return False  # far behind the ball: ignored
     if target_dist - control < 0.001:
         return True
     dash_dist = target_dist - control - 0.2
