@@ -9,28 +9,29 @@ from .registry import ARTEFACTS, REPOSITORY
 from .registry import run as run_registry
 from .sarsa import Convergence, SarsaKeeper, evaluate, train
 from .simulator import KEEPERS, simulate, warm_up
+from .validation import check_int
 
 SARSA = "sarsa"
 
 
-def _positive_int(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
-    if value <= 0:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {value}")
-    return value
+def _integer_type(minimum):
+    """An argparse type for integers of at least ``minimum``, with check_int's wording."""
+
+    def parse(text):
+        try:
+            value = int(text)
+        except ValueError:
+            value = text  # check_int rejects it, naming what was given
+        try:
+            return check_int("value", value, minimum)
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(str(error).removeprefix("value ")) from None
+
+    return parse
 
 
-def _non_negative_int(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {value}")
-    return value
+_positive_int = _integer_type(1)
+_non_negative_int = _integer_type(0)
 
 
 def build_parser():

@@ -20,6 +20,7 @@ from .kernels.referee import IN_GAME, reset_field
 from .kernels.sarsa import keeper_observation, reward
 from .outcomes import Outcome
 from .rules import TrialRules
+from .validation import check_int
 
 ENV_ID = "keeperlab/Goalkeeper-v0"
 OBSERVATIONS = ("paper", "hfo")
@@ -102,10 +103,7 @@ class GoalkeeperEnv(gymnasium.Env):
             raise ValueError(f"rules must be a TrialRules, got {type(self.rules).__name__}")
         if observation not in OBSERVATIONS:
             raise ValueError(f"observation must be one of {OBSERVATIONS}, got {observation!r}")
-        if (isinstance(decision_interval, bool) or not isinstance(decision_interval, int)
-                or decision_interval < 1):
-            raise ValueError(f"decision_interval must be an integer >= 1, got "
-                             f"{decision_interval!r}")
+        check_int("decision_interval", decision_interval, 1)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or one of "
                              f"{self.metadata['render_modes']}, got {render_mode!r}")

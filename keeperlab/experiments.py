@@ -23,6 +23,7 @@ from .rules import TrialRules
 from .sarsa import Convergence, SarsaParams, evaluate, train
 from .simulator import KEEPERS, simulate
 from .store import write_with_provenance
+from .validation import check_int
 
 SARSA = "sarsa"
 STRATEGIES = ("agent2d", "random", SARSA, "move", "intercept")
@@ -71,15 +72,10 @@ class StudySettings:
             raise ValueError(f"strategies must be distinct names from {sorted(known)}, "
                              f"got {list(strategies)}")
         for name in ("experiments", "episodes"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-                raise ValueError(f"{name} must be a positive integer, got {value!r}")
-        seed = self.master_seed
-        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-            raise ValueError(f"master_seed must be a non-negative integer, got {seed!r}")
-        t = self.trainings
-        if t is not None and (isinstance(t, bool) or not isinstance(t, (int, np.integer)) or t < 1):
-            raise ValueError(f"trainings must be None or a positive integer, got {t!r}")
+            check_int(name, getattr(self, name), 1)
+        check_int("master_seed", self.master_seed, 0)
+        if self.trainings is not None:
+            check_int("trainings", self.trainings, 1)
 
     @property
     def n_trainings(self):

@@ -9,6 +9,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .kernels import params as rp
+from .validation import check_int
 
 
 @dataclass(frozen=True)
@@ -59,9 +60,7 @@ class TrialRules:
                 f"got {self.ball_y_min!r} and {self.ball_y_max!r}"
             )
         for name, low in (("offense_on_ball", 0), ("untouched_time", 1), ("trial_time", 1)):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
-                raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+            check_int(name, getattr(self, name), low)
         for name in ("noise", "carry_body_angle", "vision"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")

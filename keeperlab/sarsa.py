@@ -22,14 +22,10 @@ from .kernels import sarsa as ks
 from .rules import TrialRules
 from .simulator import Simulation, generators
 from .tilecoding import TileCoder
+from .validation import check_int, check_unit_interval
 
 TRACE_KINDS = {"replacing": ks.REPLACING, "accumulating": ks.ACCUMULATING}
 REPRESENTATIONS = {"tiles": ks.TILES, "table": ks.TABLE}
-
-
-def _unit_interval(name, value):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= 1.0:
-        raise ValueError(f"{name} must be a number in [0, 1], got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -63,7 +59,7 @@ class SarsaParams:
         ):
             raise ValueError(f"alpha must be a number in (0, 1], got {self.alpha!r}")
         for name in ("gamma", "lam", "epsilon", "trace_cutoff"):
-            _unit_interval(name, getattr(self, name))
+            check_unit_interval(name, getattr(self, name))
         if self.traces not in TRACE_KINDS:
             raise ValueError(f"traces must be one of {sorted(TRACE_KINDS)}, got {self.traces!r}")
         if self.representation not in REPRESENTATIONS:
@@ -71,9 +67,7 @@ class SarsaParams:
                 f"representation must be one of {sorted(REPRESENTATIONS)}, "
                 f"got {self.representation!r}"
             )
-        interval = self.decision_interval
-        if isinstance(interval, bool) or not isinstance(interval, (int, np.integer)) or interval < 1:
-            raise ValueError(f"decision_interval must be an integer >= 1, got {interval!r}")
+        check_int("decision_interval", self.decision_interval, 1)
 
     def to_array(self, epsilon=None):
         learner = np.zeros(ks.LEARNER_SIZE)
@@ -103,9 +97,7 @@ class Convergence:
 
     def __post_init__(self):
         for name in ("window", "patience", "min_episodes", "max_episodes"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-                raise ValueError(f"{name} must be a positive integer, got {value!r}")
+            check_int(name, getattr(self, name), 1)
         if self.max_episodes < self.window:
             raise ValueError(
                 f"max_episodes must be at least window ({self.window}), got {self.max_episodes}"
@@ -214,9 +206,8 @@ def evaluate(keeper, episodes=50, seed=0, rules=TrialRules(), learn=False, epsil
     default. With ``learn`` the keeper's weights keep changing, in place."""
     if not isinstance(keeper, SarsaKeeper):
         raise ValueError(f"keeper must be a SarsaKeeper, got {type(keeper).__name__}")
-    if isinstance(episodes, bool) or not isinstance(episodes, (int, np.integer)) or episodes <= 0:
-        raise ValueError(f"episodes must be a positive integer, got {episodes!r}")
-    _unit_interval("epsilon", epsilon)
+    check_int("episodes", episodes, 1)
+    check_unit_interval("epsilon", epsilon)
     if not isinstance(rules, TrialRules):
         raise ValueError(f"rules must be a TrialRules, got {type(rules).__name__}")
     start = time.perf_counter()

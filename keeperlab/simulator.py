@@ -37,6 +37,7 @@ from .kernels.goalie import N_PATHS
 from .kernels.referee import reset_field
 from .outcomes import Outcome, outcome_counts, success_rate
 from .rules import TrialRules
+from .validation import check_int
 
 
 class KeeperAction(IntEnum):
@@ -83,12 +84,6 @@ def _keeper_policy(keeper):
     if keeper not in KEEPERS:
         raise ValueError(f"keeper must be one of {sorted(KEEPERS)}, got {keeper!r}")
     return KEEPERS[keeper]
-
-
-def _check_count(name, value):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value <= 0:
-        raise ValueError(f"{name} must be a positive integer, got {value!r}")
-    return int(value)
 
 
 @dataclass(frozen=True)
@@ -138,7 +133,7 @@ def warm_up():
 def simulate(keeper="random", episodes=50, seed=0, rules=TrialRules()):
     """Play ``episodes`` consecutive trials of ``keeper`` (a name in :data:`KEEPERS`)."""
     policy = _keeper_policy(keeper)
-    episodes = _check_count("episodes", episodes)
+    episodes = check_int("episodes", episodes, 1)
     rules = _check_rules(rules)
     placement, world, policy_rng = generators(seed)
     start = time.perf_counter()

@@ -15,6 +15,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy import stats
 
+from .validation import check_int
+
 BOOTSTRAP_RESAMPLES = 10_000
 EXACT_METHOD = "exact permutation (all 2^n sign flips, mid-ranks for ties, zeros dropped)"
 
@@ -30,8 +32,7 @@ def success_summary(successes, episodes):
     """AVG, MAX, MIN and STD (sample, ddof 1) of successes per experiment, in counts and as
     a percentage of ``episodes``."""
     s = _counts(successes, "successes")
-    if isinstance(episodes, bool) or not isinstance(episodes, (int, np.integer)) or episodes < 1:
-        raise ValueError(f"episodes must be a positive integer, got {episodes!r}")
+    check_int("episodes", episodes, 1)
     std = float(s.std(ddof=1)) if s.size > 1 else 0.0
     summary = {"AVG": float(s.mean()), "MAX": float(s.max()), "MIN": float(s.min()), "STD": std}
     return {**summary, **{f"{k}%": 100.0 * v / episodes for k, v in summary.items()}}

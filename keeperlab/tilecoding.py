@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .kernels import tiles as kernels
+from .validation import check_int
 
 MAX_CODES_PER_VARIABLE = 2**16
 
@@ -23,12 +24,6 @@ def even_offsets(tilings, tiles, width, low, high):
     if tilings == 1:
         return np.zeros(1)
     return np.arange(tilings) * ((high - low) - tiles * width) / (tilings - 1)
-
-
-def _positive_int(name, value):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value <= 0:
-        raise ValueError(f"{name} must be a positive integer, got {value!r}")
-    return int(value)
 
 
 def _per_variable(name, value, variables):
@@ -65,9 +60,9 @@ class TileCoder:
     _arrays: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
-        v = _positive_int("variables", self.variables)
-        t = _positive_int("tilings", self.tilings)
-        n = _positive_int("tiles", self.tiles)
+        v = check_int("variables", self.variables, 1)
+        t = check_int("tilings", self.tilings, 1)
+        n = check_int("tiles", self.tiles, 1)
         width = _per_variable("width", self.width, v)
         if np.any(width <= 0):
             raise ValueError(f"width must be > 0, got {width.tolist()}")

@@ -17,7 +17,6 @@ from ..constants import (
     BALL_ACCEL_MAX,
     BALL_DECAY,
     BALL_SPEED_MAX,
-    CATCHABLE_REACH,
     DASH_POWER_RATE,
     GOAL_HALF_WIDTH,
     INERTIA_MOMENT,
@@ -45,7 +44,7 @@ from .intercept import (
     turn_cycles,
 )
 from .jit import kernel
-from .keeper_actions import in_penalty_area, keeper_self_min
+from .keeper_actions import goalie_control_radius, keeper_self_min
 from .physics import kick_power_rate, kick_rate_at
 from .skills import (
     GO_TO_DIR_THRESHOLD,
@@ -185,9 +184,7 @@ def goalie_reach_on_course(state, angle, speed, length):
         travelled = speed * ball_travel_factor(n)
         bx = state[BX] + ux * travelled
         by = state[BY] + uy * travelled
-        radius = SHOOT_GOALIE_BUFFER + (
-            CATCHABLE_REACH if in_penalty_area(bx, by) else KICKABLE_AREA
-        )
+        radius = SHOOT_GOALIE_BUFFER + goalie_control_radius(bx, by)
         ix = state[k + PX] + gvx * player_f
         iy = state[k + PY] + gvy * player_f
         if maybe == 0 and can_reach_point(ix, iy, state[k + BODY], gspeed, bx, by, radius,
@@ -357,7 +354,7 @@ def goalie_reaches_first(state, p, tx, ty, self_step):
     k = KEEPER
     gx = state[k + PX]
     gy = state[k + PY]
-    control = CATCHABLE_REACH if in_penalty_area(tx, ty) else KICKABLE_AREA
+    control = goalie_control_radius(tx, ty)
     f = player_travel_factor(self_step)
     ox = gx + state[k + PVX] * f
     oy = gy + state[k + PVY] * f
@@ -395,7 +392,7 @@ def goalie_reaches_first(state, p, tx, ty, self_step):
 def goalie_controls_next(state, bx, by):
     """The goalie could control the ball at (bx, by) next cycle, standing or after one dash."""
     k = KEEPER
-    control = CATCHABLE_REACH if in_penalty_area(bx, by) else KICKABLE_AREA
+    control = goalie_control_radius(bx, by)
     nx = state[k + PX] + state[k + PVX]
     ny = state[k + PY] + state[k + PVY]
     if math.hypot(bx - nx, by - ny) < control + 0.1:

@@ -50,12 +50,17 @@ def in_penalty_area(x, y):
 
 
 @kernel
+def goalie_control_radius(x, y):
+    """librcsc's control radius for the goalie with the ball at (x, y): the catchable reach
+    (1.30 m) in the penalty area (the last kick is always the attacker's), else the kickable
+    area."""
+    return CATCHABLE_REACH if in_penalty_area(x, y) else KICKABLE_AREA
+
+
+@kernel
 def keeper_control_radius(state):
-    """librcsc's control radius for the goalie: the catchable reach (1.30 m) while the ball is
-    in the penalty area (the last kick is always the attacker's), else the kickable area."""
-    if in_penalty_area(state[BX], state[BY]):
-        return CATCHABLE_REACH
-    return KICKABLE_AREA
+    """:func:`goalie_control_radius` at the ball's position."""
+    return goalie_control_radius(state[BX], state[BY])
 
 
 @kernel
