@@ -2,6 +2,7 @@
 
 import argparse
 import json
+import os
 import sys
 import time
 
@@ -122,6 +123,42 @@ def build_parser():
     ren.add_argument("--out", required=True, help="GIF file to write")
     ren.add_argument("--every", type=_positive_int, default=2, help="draw every N-th cycle")
     ren.set_defaults(run=_render)
+
+    ref = commands.add_parser(
+        "reference",
+        help="measure the real HFO server (needs an HFO installation)",
+        description="Play the reference series on a real HFO installation (HFO_HOME), "
+                    "resumably, and collect them into data/reference/ "
+                    "(keeperlab.reference).",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    ref_commands = ref.add_subparsers(dest="reference_command", required=True)
+    from .reference.series import PLAN, SARSA_TRAININGS
+
+    names = [s.name for s in PLAN]
+    for name, helptext in (("run", "play the reference series (all, or --series)"),
+                           ("sarsa", "train keeperlab's Sarsa keeper on the server and "
+                                     "evaluate it"),
+                           ("collect", "reduce the run folders to data/reference/")):
+        sub = ref_commands.add_parser(name, help=helptext, description=helptext,
+                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+        sub.add_argument("--root", default="runs/reference",
+                         help="folder of the series' block folders")
+        if name == "collect":
+            sub.add_argument("--out", default="data/reference", help="data folder to write")
+        else:
+            sub.add_argument("--hfo-home", default=os.environ.get("HFO_HOME"),
+                             help="the HFO installation (default $HFO_HOME)")
+            sub.add_argument("--stall-s", type=float, default=30.0,
+                             help="end a launch that logs no trial for this long")
+        if name == "run":
+            sub.add_argument("--series", nargs="+", choices=names, default=names,
+                             help="series to play")
+        if name == "sarsa":
+            sub.add_argument("--trainings", nargs="+", type=_positive_int,
+                             default=list(range(1, SARSA_TRAININGS + 1)),
+                             help="training numbers to run")
+        sub.set_defaults(run=_reference)
     return parser
 
 
@@ -256,6 +293,32 @@ def _render(args):
     states, outcome = record_trial(KeeperAction[args.keeper.upper()], seed=args.seed)
     path = episode_gif(states, outcome.name, args.out, every=args.every)
     print(f"{outcome.name} after {len(states) - 1} cycles: wrote {path}")
+    return 0
+
+
+def _reference(args):
+    from .reference import series as rs
+
+    if args.reference_command == "collect":
+        try:
+            written = rs.collect(args.root, args.out, rs.discover(args.root))
+        except (OSError, ValueError) as error:
+            raise SystemExit(f"keeperlab reference collect: error: {error}") from None
+        print(f"wrote {len(written)} files under {args.out}")
+        return 0
+    if not args.hfo_home:
+        raise SystemExit(f"keeperlab reference {args.reference_command}: error: set HFO_HOME "
+                         "or pass --hfo-home (the folder holding bin/HFO)")
+    try:
+        if args.reference_command == "run":
+            for s in rs.PLAN:
+                if s.name in args.series:
+                    s.run(args.hfo_home, args.root, stall_s=args.stall_s)
+        else:
+            for training in args.trainings:
+                rs.run_sarsa(args.hfo_home, args.root, training, stall_s=args.stall_s)
+    except ValueError as error:
+        raise SystemExit(f"keeperlab reference {args.reference_command}: error: {error}") from None
     return 0
 
 

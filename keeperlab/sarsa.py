@@ -108,6 +108,24 @@ class Convergence:
             raise ValueError(f"tolerance must be a positive number, got {self.tolerance!r}")
 
 
+def convergence_point(successes, convergence=Convergence()):
+    """The number of episodes after which :class:`Convergence` stops a training whose
+    episodes ended in ``successes`` (booleans, in order), or None if it does not within
+    them. The same rule as the training kernel (``kernels.sarsa.sarsa_train``), for
+    trainings played elsewhere (keeperlab's learner on the real HFO server)."""
+    c = convergence
+    successes = np.asarray(successes, dtype=bool)
+    cumulative, calm = 0.0, 0
+    for k in range(successes.size // c.window):
+        rate = successes[k * c.window:(k + 1) * c.window].sum() / c.window
+        previous = cumulative
+        cumulative = (cumulative * k + rate) / (k + 1)
+        calm = calm + 1 if k > 0 and abs(cumulative - previous) < c.tolerance else 0
+        if calm >= c.patience and (k + 1) * c.window >= c.min_episodes:
+            return (k + 1) * c.window
+    return None
+
+
 @dataclass(eq=False)
 class SarsaKeeper:
     """A Sarsa keeper: its tile coder, its settings and its weights (float64[2, features])."""
@@ -216,3 +234,63 @@ def evaluate(keeper, episodes=50, seed=0, rules=TrialRules(), learn=False, epsil
                                     *generators(seed))
     seconds = time.perf_counter() - start
     return Simulation("sarsa", outcomes, cycles, seconds, np.zeros(0, dtype=np.int64))
+
+
+class OnlineSarsa:
+    """A Sarsa keeper deciding and learning one decision at a time from observations that
+    come from outside the simulator (keeperlab's learner on the real HFO server).
+
+        learner = OnlineSarsa(keeper, learn=True, rng=np.random.default_rng(1))
+        action = learner.start(obs)          # the first decision of an episode
+        action = learner.step(0.0, obs)      # reward of the last decision, the next state
+        learner.step(1.0, None)              # a terminal state: the episode's last update
+
+    ``obs`` are the six normalised variables (:data:`keeperlab.kernels.observation
+    .VARIABLE_NAMES`); actions are 0 (MOVE) and 1 (INTERCEPT). The decisions and updates are
+    the simulator's own kernels (:func:`keeperlab.kernels.sarsa.next_decision`).
+    """
+
+    def __init__(self, keeper, learn=True, epsilon=None, rng=None):
+        if not isinstance(keeper, SarsaKeeper):
+            raise ValueError(f"keeper must be a SarsaKeeper, got {type(keeper).__name__}")
+        if epsilon is not None:
+            check_unit_interval("epsilon", epsilon)
+        self.keeper = keeper
+        self.learn = bool(learn)
+        self.rng = rng if rng is not None else np.random.default_rng()
+        self._args = keeper.kernel_args()
+        self._learner = keeper.params.to_array(epsilon)
+        slots = max(1, self._args[2].size)
+        self._active = np.zeros(slots, dtype=np.int64)
+        self._next_active = np.zeros(slots, dtype=np.int64)
+        self._traces = ks.new_traces(keeper.weights.size)
+        self._action = None
+        self._m = 0
+
+    def _observation(self, obs):
+        obs = np.asarray(obs, dtype=float)
+        if obs.shape != (6,) or not np.all(np.isfinite(obs)):
+            raise ValueError(f"obs must be 6 finite numbers, got {obs!r}")
+        return obs
+
+    def start(self, obs):
+        """Begin an episode in the state ``obs``; returns the first action."""
+        ks.clear_traces(self._traces[0], self._traces[1], self._traces[3])
+        self._action, self._m = ks.first_decision(
+            self._observation(obs), *self._args, self.keeper.weights, self._learner, self.rng,
+            self._active)
+        return int(self._action)
+
+    def step(self, reward, obs):
+        """The last decision earned ``reward`` and led to ``obs`` (None: a terminal state).
+        Returns the next action, or None at a terminal state."""
+        if self._action is None:
+            raise RuntimeError("call start() at the beginning of an episode")
+        terminal = obs is None
+        seen = np.zeros(6) if terminal else self._observation(obs)
+        action, self._m = ks.next_decision(
+            seen, float(reward), terminal, *self._args, self.keeper.weights, self._learner,
+            self.learn, self.rng, self._traces, self._action, self._active, self._m,
+            self._next_active)
+        self._action = None if terminal else int(action)
+        return self._action

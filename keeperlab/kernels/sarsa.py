@@ -177,38 +177,59 @@ def play_decision(state, rules, action, interval, world_rng, commands, decisions
 
 
 @kernel
+def first_decision(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
+                   weights, learner, policy_rng, active):
+    """The first decision of an episode from observation ``obs``: its features go into
+    ``active``; returns (action, number of active features)."""
+    m = features(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
+                 int(learner[REPRESENTATION]), active)
+    return epsilon_greedy(weights, active, m, learner[EPSILON], policy_rng), m
+
+
+@kernel
+def next_decision(obs, r, terminal, coder_low, coder_width, coder_offsets, coder_tiles, ranks,
+                  radix, weights, learner, learn, policy_rng, traces, action, active, m,
+                  next_active):
+    """The decision (S, A), features ``active[:m]``, earned ``r`` and led to S' (observed as
+    ``obs`` unless ``terminal``): choose A' epsilon-greedily, update (when ``learn``), and move
+    the features of S' into ``active``. Returns (A', m'); both 0 at a terminal state.
+
+    Both the simulator's episodes and keeperlab's learner on the real HFO server
+    (:mod:`keeperlab.reference.agent`) take their decisions through this kernel."""
+    m_next = 0
+    next_action = 0
+    if not terminal:
+        m_next = features(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
+                          int(learner[REPRESENTATION]), next_active)
+        next_action = epsilon_greedy(weights, next_active, m_next, learner[EPSILON], policy_rng)
+    if learn:
+        next_q = 0.0 if terminal else q_value(weights, next_action, next_active, m_next)
+        learn_step(weights, traces, action, active, m, r, terminal, next_q, learner)
+    for k in range(m_next):
+        active[k] = next_active[k]
+    return next_action, m_next
+
+
+@kernel
 def sarsa_episode(state, rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks,
                   radix, weights, learner, learn, placement_rng, world_rng, policy_rng,
                   commands, decisions, traces, obs, active, next_active):
     """One trial with the Sarsa keeper (learning when ``learn``); returns (outcome, cycles)."""
-    representation = int(learner[REPRESENTATION])
     clear_traces(traces[0], traces[1], traces[3])
-    epsilon = learner[EPSILON]
     interval = int(learner[INTERVAL])
     reset_field(state, rules, placement_rng)
     keeper_observation(state, rules, obs)
-    m = features(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
-                 representation, active)
-    action = epsilon_greedy(weights, active, m, epsilon, policy_rng)
+    action, m = first_decision(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks,
+                               radix, weights, learner, policy_rng, active)
     outcome = IN_GAME
     while outcome == IN_GAME:
         outcome = play_decision(state, rules, action, interval, world_rng, commands, decisions)
         terminal = outcome != IN_GAME
-        m_next = 0
-        next_action = 0
         if not terminal:
             keeper_observation(state, rules, obs)
-            m_next = features(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks,
-                              radix, representation, next_active)
-            next_action = epsilon_greedy(weights, next_active, m_next, epsilon, policy_rng)
-        if learn:
-            next_q = 0.0 if terminal else q_value(weights, next_action, next_active, m_next)
-            learn_step(weights, traces, action, active, m, reward(outcome), terminal, next_q,
-                       learner)
-        for k in range(m_next):
-            active[k] = next_active[k]
-        m = m_next
-        action = next_action
+        action, m = next_decision(obs, reward(outcome), terminal, coder_low, coder_width,
+                                  coder_offsets, coder_tiles, ranks, radix, weights, learner,
+                                  learn, policy_rng, traces, action, active, m, next_active)
     return outcome, int(state[CYCLE])
 
 
