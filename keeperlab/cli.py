@@ -6,11 +6,11 @@ import os
 import sys
 import time
 
+from .checks import check_int
 from .registry import ARTEFACTS, REPOSITORY
 from .registry import run as run_registry
 from .sarsa import Convergence, SarsaKeeper, evaluate, train
 from .simulator import KEEPERS, simulate, warm_up
-from .validation import check_int
 
 SARSA = "sarsa"
 

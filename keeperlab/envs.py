@@ -11,6 +11,7 @@ import numpy as np
 from gymnasium import spaces
 
 from . import constants as C
+from .checks import check_int
 from .kernels import state as S
 from .kernels import trial as kt
 from .kernels.goalie import N_PATHS
@@ -20,7 +21,6 @@ from .kernels.referee import IN_GAME, reset_field
 from .kernels.sarsa import keeper_observation, reward
 from .outcomes import Outcome
 from .rules import TrialRules
-from .validation import check_int
 
 ENV_ID = "keeperlab/Goalkeeper-v0"
 OBSERVATIONS = ("paper", "hfo")

@@ -18,12 +18,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .checks import check_int
 from .outcomes import TERMINAL_OUTCOMES
 from .rules import TrialRules
 from .sarsa import Convergence, SarsaParams, evaluate, train
 from .simulator import KEEPERS, simulate
 from .store import write_with_provenance
-from .validation import check_int
 
 SARSA = "sarsa"
 STRATEGIES = ("agent2d", "random", SARSA, "move", "intercept")

@@ -338,3 +338,67 @@ def episode_gif(states, outcome, path, every=2, fps=10, dpi=50):
     data = temporary.read_bytes()
     temporary.unlink()
     return write_bytes(path, data)
+
+
+# --- the simulator against the real server (paper/validation.md) --------------------------
+SYSTEM_COLOURS = {"real": "#444444", "simulator": "#d62728"}
+
+
+def validation_rates(outcomes):
+    """Success rate with its 95 % interval per keeper, real server beside simulator."""
+    figure, ax = plt.subplots(figsize=(6.5, 3.8))
+    keepers = list(dict.fromkeys(outcomes.keeper))
+    width = 0.38
+    for k, system in enumerate(("real", "simulator")):
+        rows = outcomes[outcomes.system == system].set_index("keeper").reindex(keepers)
+        rate = rows["success %"].to_numpy()
+        ci = np.array([[float(v) for v in str(c).strip("[]").split(",")] if isinstance(c, str)
+                       else [np.nan, np.nan] for c in rows["95 % CI"]])
+        x = np.arange(len(keepers)) + (k - 0.5) * width
+        ax.bar(x, rate, width, color=SYSTEM_COLOURS[system], alpha=0.85,
+               label="real HFO server" if system == "real" else "keeperlab simulator")
+        ax.errorbar(x, rate, yerr=[rate - ci[:, 0], ci[:, 1] - rate], fmt="none", ecolor="black",
+                    capsize=3, lw=1)
+    ax.set_xticks(np.arange(len(keepers)), [STRATEGY_LABELS.get(k, k) for k in keepers],
+                  fontsize=8)
+    ax.set_ylabel("success % (captured + out of bounds + out of time)")
+    ax.set_ylim(0, 100)
+    ax.legend(frameon=False, fontsize=8)
+    ax.set_title("Success with 95 % intervals")
+    figure.tight_layout()
+    return figure
+
+
+def validation_lengths(trials, bins=np.arange(0, 301, 10)):
+    """Trial-length histograms per keeper, real server and simulator overlaid."""
+    keepers = list(dict.fromkeys(trials.keeper))
+    figure, axes = plt.subplots(1, len(keepers), figsize=(3 * len(keepers), 3), sharey=True)
+    for ax, keeper in zip(np.atleast_1d(axes), keepers, strict=True):
+        for system in ("real", "simulator"):
+            cycles = trials[(trials.keeper == keeper) & (trials.system == system)].cycles
+            ax.hist(np.clip(cycles, bins[0], bins[-1] - 1), bins=bins, density=True,
+                    histtype="step", lw=1.5, color=SYSTEM_COLOURS[system], label=system)
+        ax.set_title(STRATEGY_LABELS.get(keeper, keeper), fontsize=9)
+        ax.set_xlabel("trial length (cycles)")
+    np.atleast_1d(axes)[0].set_ylabel("density")
+    np.atleast_1d(axes)[0].legend(frameon=False, fontsize=8)
+    figure.tight_layout()
+    return figure
+
+
+def validation_residuals(steps):
+    """One-step residuals in units of rcssserver's noise bound, per object, against the
+    uniform radius the server draws (ordinary steps only)."""
+    ordinary = steps[~steps.special]
+    figure, axes = plt.subplots(1, 3, figsize=(9, 2.8), sharey=True)
+    bins = np.linspace(0, 1.5, 31)
+    for ax, name in zip(axes, ("ball", "attacker", "keeper"), strict=True):
+        ratio = ordinary[ordinary[f"{name}_bound"] > 1e-3][f"{name}_ratio"]
+        ax.hist(np.clip(ratio, 0, 1.499), bins=bins, density=True, color="#777777")
+        ax.plot([0, 1, 1], [1, 1, 0], color="#d62728", lw=1.2, label="uniform radius")
+        ax.set_title(f"{name} position", fontsize=9)
+        ax.set_xlabel("residual / noise bound")
+    axes[0].set_ylabel("density")
+    axes[0].legend(frameon=False, fontsize=8)
+    figure.tight_layout()
+    return figure

@@ -8,8 +8,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from .checks import check_int
 from .kernels import params as rp
-from .validation import check_int
 
 
 @dataclass(frozen=True)

@@ -18,11 +18,11 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .checks import check_int, check_unit_interval
 from .kernels import sarsa as ks
 from .rules import TrialRules
 from .simulator import Simulation, generators
 from .tilecoding import TileCoder
-from .validation import check_int, check_unit_interval
 
 TRACE_KINDS = {"replacing": ks.REPLACING, "accumulating": ks.ACCUMULATING}
 REPRESENTATIONS = {"tiles": ks.TILES, "table": ks.TABLE}

@@ -31,13 +31,13 @@ from enum import IntEnum
 
 import numpy as np
 
+from .checks import check_int
 from .kernels import state as layout
 from .kernels import trial as kt
 from .kernels.goalie import N_PATHS
 from .kernels.referee import reset_field
 from .outcomes import Outcome, outcome_counts, success_rate
 from .rules import TrialRules
-from .validation import check_int
 
 
 class KeeperAction(IntEnum):
@@ -219,3 +219,45 @@ def record_trial(action=KeeperAction.MOVE, seed=0, rules=TrialRules()):
         states.append(trial.state)
     states.append(trial.state)
     return states, trial.outcome
+
+
+COMMAND_NAMES = ("", "dash", "turn", "kick", "catch", "tackle")  # kernels.commands codes
+BEHAVIOUR_NAMES = {kt.BEHAVIOUR_MOVE: "MOVE", kt.BEHAVIOUR_INTERCEPT: "INTERCEPT"}
+
+
+def trace(keeper="random", episodes=50, seed=0, rules=TrialRules()):
+    """Play trials as :func:`simulate` does (the same trials for the same seed) and return
+    every cycle as a DataFrame with the columns of the real server's traces
+    (:mod:`keeperlab.reference.data`): ``trial`` (1, 2, ...), ``t`` (cycles since the start),
+    the ball's and both players' state at the start of the cycle (global frame, metres,
+    metres per cycle, degrees), the body command each sent in that cycle (``*_command``,
+    ``*_arg1``, ``*_arg2``; empty at the terminal state), and for the HFO keepers the action
+    played (``keeper_action``). Also returns the trials' outcome codes and lengths."""
+    import pandas as pd
+
+    policy = _keeper_policy(keeper)
+    episodes = check_int("episodes", episodes, 1)
+    rules = _check_rules(rules)
+    rows, outcomes, cycles = kt.record_trials(rules.to_array(), policy, episodes,
+                                              *generators(seed))
+    size = layout.STATE_SIZE
+    frame = {"trial": rows[:, size + 7].astype(np.int64) + 1,
+             "t": rows[:, layout.CYCLE].astype(np.int64)}
+    for name, index in (("x", layout.BX), ("y", layout.BY), ("vx", layout.BVX),
+                        ("vy", layout.BVY)):
+        frame[f"ball_{name}"] = rows[:, index]
+    for prefix, block, column in (("attacker", layout.ATTACKER, size),
+                                  ("keeper", layout.KEEPER, size + 3)):
+        for name, field in (("x", layout.PX), ("y", layout.PY), ("vx", layout.PVX),
+                            ("vy", layout.PVY), ("body", layout.BODY),
+                            ("stamina", layout.STAMINA), ("effort", layout.EFFORT),
+                            ("recovery", layout.RECOVERY)):
+            frame[f"{prefix}_{name}"] = rows[:, block + field]
+        kinds = rows[:, column].astype(np.int64)
+        frame[f"{prefix}_command"] = np.array(COMMAND_NAMES, dtype=object)[kinds]
+        frame[f"{prefix}_arg1"] = np.where(kinds > 0, rows[:, column + 1], np.nan)
+        frame[f"{prefix}_arg2"] = np.where(kinds > 0, rows[:, column + 2], np.nan)
+    played = rows[:, size + 6].astype(np.int64)
+    frame["keeper_action"] = [BEHAVIOUR_NAMES.get(b, "") if k > 0 else "" for b, k in
+                              zip(played, rows[:, size + 3].astype(np.int64), strict=True)]
+    return pd.DataFrame(frame), outcomes, cycles

@@ -15,7 +15,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy import stats
 
-from .validation import check_int
+from .checks import check_int
 
 BOOTSTRAP_RESAMPLES = 10_000
 EXACT_METHOD = "exact permutation (all 2^n sign flips, mid-ranks for ties, zeros dropped)"

@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .checks import check_int
 from .kernels import tiles as kernels
-from .validation import check_int
 
 MAX_CODES_PER_VARIABLE = 2**16
 

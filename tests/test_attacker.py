@@ -39,14 +39,14 @@ def test_no_shot_beyond_30_m_dribbles_instead():
 
 def test_dribble_goes_forward_when_unopposed():
     state = make_state(ball=(10.6, 0.0), attacker=(10.0, 0.0, 0.0))
-    value, vx, vy, angle, turns, dashes = att.best_dribble(state, A)
+    value, vx, vy, angle, turns, dashes, _ = att.best_dribble(state, A)
     assert value > att.NOT_FOUND
     assert abs(angle) < 45.0 and vx > 0.0
 
 
 def test_dribble_avoids_a_keeper_in_the_way():
     state = make_state(ball=(30.6, 0.0), attacker=(30.0, 0.0, 0.0), keeper=(33.0, 0.0, 180.0))
-    value, vx, vy, angle, turns, dashes = att.best_dribble(state, A)
+    value, vx, vy, angle, turns, dashes, _ = att.best_dribble(state, A)
     if value > att.NOT_FOUND:
         assert not (abs(angle) < 10.0 and dashes >= 3)
 

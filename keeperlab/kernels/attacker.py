@@ -131,6 +131,12 @@ GOAL_VALUE_RADIUS = 40.0  # m: value = x + max(0, 40 - distance to goal)
 
 NOT_FOUND = -1.0e300
 
+# what the attacker decided this cycle (attacker_command's return value)
+DECISION_SHOOT, DECISION_SHORT_DRIBBLE, DECISION_SELF_PASS, DECISION_HOLD = 1, 2, 3, 4
+DECISION_RUN, DECISION_INTERCEPT, DECISION_GO_TO = 5, 6, 7
+DECISION_NAMES = ("", "shoot", "short dribble", "self-pass", "hold", "dribble run",
+                  "intercept", "go to ball")
+
 
 # --- kick helpers ---------------------------------------------------------------------------
 @kernel
@@ -448,7 +454,7 @@ def state_value(state, x, y):
 def best_dribble(state, p):
     """Best short dribble or self-pass by the value of its end state (librcsc
     ``ShortDribbleGenerator`` and ``SelfPassGenerator`` scored by the chain evaluator, one
-    action deep): (value, ball vx, ball vy, run angle, turns, dashes); value is
+    action deep): (value, ball vx, ball vy, run angle, turns, dashes, decision code); value is
     ``NOT_FOUND`` when no course is kickable and safe from the goalie."""
     best = NOT_FOUND
     best_vx = 0.0
@@ -456,6 +462,7 @@ def best_dribble(state, p):
     best_angle = 0.0
     best_turns = 0
     best_dashes = 0
+    best_kind = DECISION_HOLD
     rate = kick_power_rate(state, p)
     accel_max = kick_accel_max(state, p)
     body = state[p + BODY]
@@ -500,6 +507,7 @@ def best_dribble(state, p):
             if value > best:
                 best, best_vx, best_vy = value, vx, vy
                 best_angle, best_turns, best_dashes = angle, turns, dashes
+                best_kind = DECISION_SHORT_DRIBBLE
     # self-passes: the ball kicked ahead to where the player will be after 5..max_dash dashes
     x = state[BX]
     max_dash = 13 if x < 10.0 else (15 if x < 20.0 else SELF_PASS_MAX_DASH)
@@ -539,8 +547,9 @@ def best_dribble(state, p):
                 if value > best:
                     best, best_vx, best_vy = value, vx, vy
                     best_angle, best_turns, best_dashes = angle, turns, dashes
+                    best_kind = DECISION_SELF_PASS
             dashes -= step
-    return best, best_vx, best_vy, best_angle, best_turns, best_dashes
+    return best, best_vx, best_vy, best_angle, best_turns, best_dashes, best_kind
 
 
 @kernel
@@ -573,7 +582,7 @@ def start_shot(state, p, tx, ty, speed, command):
 
 @kernel
 def with_ball(state, command):
-    """The attacker's kick decision when the ball is kickable."""
+    """The attacker's kick decision when the ball is kickable; returns its decision code."""
     p = ATTACKER
     if state[INTENTION] == INTENTION_SHOOT and state[INT_KICKS] > 0:
         angle = direction_deg(state[INT_TX] - state[BX], state[INT_TY] - state[BY])
@@ -581,7 +590,7 @@ def with_ball(state, command):
         state[INT_KICKS] -= 1
         if final:
             state[INTENTION] = NO_INTENTION
-        return
+        return DECISION_SHOOT
     state[INTENTION] = NO_INTENTION
     if math.hypot(PITCH_HALF_LENGTH - state[p + PX], state[p + PY]) <= SHOOT_RANGE:
         score, tx, ty, speed, one = best_shot(state, p)
@@ -589,50 +598,52 @@ def with_ball(state, command):
             if one >= ONE_KICK_FRACTION * speed:
                 speed = one  # one kick suffices: kick at the one-kick maximum
             start_shot(state, p, tx, ty, speed, command)
-            return
-    value, vx, vy, angle, turns, dashes = best_dribble(state, p)
+            return DECISION_SHOOT
+    value, vx, vy, angle, turns, dashes, kind = best_dribble(state, p)
     if value > NOT_FOUND:
         kick_to_velocity(state, p, vx, vy, command)
         state[INTENTION] = INTENTION_RUN
         state[INT_DIR] = angle
         state[INT_TURNS] = turns
         state[INT_DASHES] = dashes
-        return
+        return kind
     hold_ball(state, p, command)
+    return DECISION_HOLD
 
 
 @kernel
 def without_ball(state, command):
     """Queued dribble run (turns, then full dashes), else ``Bhv_BasicMove``: intercept when
-    self_min <= 3 or self_min < opp_min + 3; otherwise head for the ball's rest point."""
+    self_min <= 3 or self_min < opp_min + 3; otherwise head for the ball's rest point.
+    Returns the decision code."""
     p = ATTACKER
     if state[INTENTION] == INTENTION_RUN:
         if state[INT_TURNS] > 0:
             turn_to_angle(state, p, state[INT_DIR], command)
             state[INT_TURNS] -= 1
-            return
+            return DECISION_RUN
         if state[INT_DASHES] > 0:
             error = normalize_deg(state[INT_DIR] - state[p + BODY])
             set_command(command, cmd.DASH, safety_dash_power(state, p, MAX_POWER), error)
             state[INT_DASHES] -= 1
-            return
+            return DECISION_RUN
     state[INTENTION] = NO_INTENTION
     self_min = reach_cycles(state, p, KICKABLE_AREA, INTERCEPT_MAX_CYCLES)
     if self_min <= 3 or self_min < keeper_self_min(state) + 3:
         intercept_at(state, p, KICKABLE_AREA, self_min, command)
-        return
+        return DECISION_INTERCEPT
     tx, ty = ball_rest_position(state)
     if not go_to_point(state, p, tx, ty, KICKABLE_AREA, normal_dash_power(state, p),
                        GO_TO_DIR_THRESHOLD, False, command):
         turn_to_point(state, p, state[BX], state[BY], command)
+    return DECISION_GO_TO
 
 
 @kernel
 def attacker_command(state, command):
-    """The attacker's body command for this cycle."""
+    """The attacker's body command for this cycle; returns its decision code (DECISION_*)."""
     set_command(command, cmd.NONE, 0.0, 0.0)
     p = ATTACKER
     if math.hypot(state[BX] - state[p + PX], state[BY] - state[p + PY]) <= KICKABLE_AREA:
-        with_ball(state, command)
-    else:
-        without_ball(state, command)
+        return with_ball(state, command)
+    return without_ball(state, command)

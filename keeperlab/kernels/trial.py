@@ -119,3 +119,49 @@ def run_trials(rules, policy, episodes, placement_rng, world_rng, policy_rng):
         outcomes[e], cycles[e] = run_trial(state, rules, policy, placement_rng, world_rng,
                                            policy_rng, commands, decisions)
     return outcomes, cycles, decisions
+
+
+@kernel
+def _grow(rows, size):
+    bigger = np.zeros((2 * rows.shape[0], size))
+    bigger[: rows.shape[0]] = rows
+    return bigger
+
+
+@kernel
+def record_trials(rules, policy, episodes, placement_rng, world_rng, policy_rng):
+    """Play ``episodes`` trials as :func:`run_trials` does, recording every cycle.
+
+    Returns ``rows`` (float64[n, STATE_SIZE + 8]): for each cycle of each trial, from its start
+    state (t = 0) to its terminal state, the state at the start of the cycle, then the
+    attacker's and the keeper's body commands of that cycle (kind, first, second; zeros at the
+    terminal state), the keeper behaviour played and the trial's index; and the trials'
+    outcomes and lengths."""
+    width = STATE_SIZE + 8
+    rows = np.zeros((max(64, 128 * episodes), width))
+    n = 0
+    state = new_state()
+    commands = np.zeros((2, 3))
+    decisions = np.zeros(N_PATHS, dtype=np.int64)
+    outcomes = np.zeros(episodes, dtype=np.int64)
+    cycles = np.zeros(episodes, dtype=np.int64)
+    for e in range(episodes):
+        reset_field(state, rules, placement_rng)
+        outcome = IN_GAME
+        while True:
+            if n == rows.shape[0]:
+                rows = _grow(rows, width)
+            rows[n, :STATE_SIZE] = state
+            rows[n, STATE_SIZE + 7] = e
+            if outcome != IN_GAME:
+                n += 1
+                break
+            behaviour = policy_behaviour(policy, policy_rng)
+            outcome = step_cycle(state, rules, behaviour, world_rng, commands, decisions)
+            rows[n, STATE_SIZE:STATE_SIZE + 3] = commands[0]
+            rows[n, STATE_SIZE + 3:STATE_SIZE + 6] = commands[1]
+            rows[n, STATE_SIZE + 6] = behaviour
+            n += 1
+        outcomes[e] = outcome
+        cycles[e] = int(state[CYCLE])
+    return rows[:n], outcomes, cycles

@@ -1,0 +1,62 @@
+"""Recorded states replayed through the simulator's kernels, many at once (the real server's
+traces in :mod:`keeperlab.validation`): one step of physics with given commands, and the
+commands keeperlab's agents choose in given states. Every row of ``states`` is a state vector
+(:mod:`keeperlab.kernels.state`)."""
+
+import numpy as np
+
+from .attacker import attacker_command
+from .goalie import agent2d_goalie_command
+from .jit import kernel
+from .keeper_actions import keeper_action_command
+from .physics import advance, apply_command, resolve_collisions
+from .state import ATTACKER, KEEPER, STATE_SIZE
+from .trial import BEHAVIOUR_AGENT2D
+
+
+@kernel
+def physics_steps(states, commands, rng, noise):
+    """Each state advanced one cycle by the attacker's (``commands[i, 0]``) and the keeper's
+    (``commands[i, 1]``) command: commands applied, objects moved, collisions resolved.
+    Returns the next states, the states right after the commands (velocities and
+    accelerations before the move), and whether each step had a collision."""
+    n = states.shape[0]
+    after = np.empty((n, STATE_SIZE))
+    commanded = np.empty((n, STATE_SIZE))
+    collided = np.zeros(n, dtype=np.bool_)
+    for i in range(n):
+        state = states[i].copy()
+        apply_command(state, ATTACKER, commands[i, 0], rng, noise)
+        apply_command(state, KEEPER, commands[i, 1], rng, noise)
+        commanded[i] = state
+        advance(state, rng, noise)
+        collided[i] = resolve_collisions(state) > 0
+        after[i] = state
+    return after, commanded, collided
+
+
+@kernel
+def attacker_commands(states):
+    """The attacker's command and decision code in each state."""
+    n = states.shape[0]
+    commands = np.zeros((n, 3))
+    decisions = np.zeros(n, dtype=np.int64)
+    for i in range(n):
+        state = states[i].copy()
+        decisions[i] = attacker_command(state, commands[i])
+    return commands, decisions
+
+
+@kernel
+def keeper_commands(states, behaviours):
+    """The keeper's command in each state for its behaviour (an HFO action code, or
+    BEHAVIOUR_AGENT2D for the Agent2D goalkeeper)."""
+    n = states.shape[0]
+    commands = np.zeros((n, 3))
+    for i in range(n):
+        state = states[i].copy()
+        if behaviours[i] == BEHAVIOUR_AGENT2D:
+            agent2d_goalie_command(state, commands[i])
+        else:
+            keeper_action_command(state, behaviours[i], commands[i])
+    return commands

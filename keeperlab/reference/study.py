@@ -1,0 +1,162 @@
+"""The paper's claims measured on the real HFO server, from the reference trials.
+
+The real server is not seeded trial by trial (the players' processes are not deterministic),
+so two keepers never meet the same start states and experiments cannot be paired as in
+keeperlab's studies. Blocks of 50 trials (one HFO launch each) are the paper's experiments;
+two keepers are compared as two independent samples:
+
+- :func:`compare_blocks`: the paper's design, successes per block of two keepers, one-sided
+  Mann-Whitney U test (the unpaired counterpart of the paper's signed-rank test), p-value by
+  permutation (``PERMUTATIONS`` resamples, seeded);
+- :func:`compare_trials`: every trial, one-sided Fisher exact test on the 2 x 2 table of saves
+  and goals, with Newcombe's 95 % interval of the difference in success rates (the highest
+  power the data allows).
+"""
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy import stats
+
+from ..validation import wilson
+
+PERMUTATIONS = 100_000
+EPISODES = 50
+
+
+def block_successes(trials, keeper, series=None, blocks=None):
+    """Successes per complete block of a keeper's series, in seed order (the first
+    ``blocks`` of them when given)."""
+    name = series or keeper
+    chosen = trials[(trials.keeper == keeper) & (trials.series == name) & trials.complete_block]
+    if chosen.empty:
+        raise ValueError(f"no complete blocks of keeper {keeper!r} in series {name!r}")
+    per_block = chosen.groupby("seed").outcome.apply(lambda o: int((o != "GOAL").sum()))
+    values = per_block.sort_index().to_numpy()
+    if blocks is not None:
+        if values.size < blocks:
+            raise ValueError(f"series {name!r} has {values.size} complete blocks, "
+                             f"fewer than {blocks}")
+        values = values[:blocks]
+    return values
+
+
+@dataclass(frozen=True)
+class BlockComparison:
+    """Successes per block of ``better`` against ``worse`` (alternative: better > worse)."""
+
+    better: str
+    worse: str
+    blocks_better: int
+    blocks_worse: int
+    mean_better: float
+    mean_worse: float
+    difference: float  # successes per block
+    ci_low: float  # 95 % bootstrap interval of the difference (percentile)
+    ci_high: float
+    u_statistic: float
+    p_value: float
+    method: str
+
+    def to_dict(self):
+        return asdict(self)
+
+
+def compare_blocks(better_blocks, worse_blocks, better, worse, seed=0):
+    """One-sided Mann-Whitney U test of successes per block, p by permutation."""
+    x = np.asarray(better_blocks, dtype=float)
+    y = np.asarray(worse_blocks, dtype=float)
+    rng = np.random.default_rng(seed)
+    test = stats.mannwhitneyu(x, y, alternative="greater",
+                              method=stats.PermutationMethod(n_resamples=PERMUTATIONS, rng=rng))
+    boot = [rng.choice(x, x.size).mean() - rng.choice(y, y.size).mean() for _ in range(10_000)]
+    low, high = np.quantile(boot, [0.025, 0.975])
+    return BlockComparison(better, worse, int(x.size), int(y.size), float(x.mean()),
+                           float(y.mean()), float(x.mean() - y.mean()), float(low), float(high),
+                           float(test.statistic), float(test.pvalue),
+                           f"one-sided Mann-Whitney U, permutation p ({PERMUTATIONS:,} "
+                           "resamples); bootstrap 95 % interval of the difference")
+
+
+@dataclass(frozen=True)
+class TrialComparison:
+    """Success rates of two keepers over all their trials (alternative: better > worse)."""
+
+    better: str
+    worse: str
+    trials_better: int
+    trials_worse: int
+    rate_better: float
+    rate_worse: float
+    difference: float  # rate points, 0..1
+    ci_low: float  # Newcombe's hybrid score interval
+    ci_high: float
+    p_value: float  # one-sided Fisher exact
+
+    def to_dict(self):
+        return asdict(self)
+
+
+def compare_trials(better_outcomes, worse_outcomes, better, worse):
+    b = np.asarray(better_outcomes)
+    w = np.asarray(worse_outcomes)
+    kb, kw = int((b != "GOAL").sum()), int((w != "GOAL").sum())
+    nb, nw = b.size, w.size
+    p = stats.fisher_exact([[kb, nb - kb], [kw, nw - kw]], alternative="greater")[1]
+    rb, rw = kb / nb, kw / nw
+    lb, hb = wilson(kb, nb)
+    lw, hw = wilson(kw, nw)
+    d = rb - rw
+    low = d - math.sqrt((rb - lb) ** 2 + (hw - rw) ** 2)
+    high = d + math.sqrt((hb - rb) ** 2 + (rw - lw) ** 2)
+    return TrialComparison(better, worse, nb, nw, rb, rw, d, low, high, float(p))
+
+
+def study1(trials, blocks=30, seed=0):
+    """Study I on the real server (random > Agent2D): the paper's design on the first
+    ``blocks`` complete blocks of each, then all blocks, then all trials."""
+    random = block_successes(trials, "random")
+    agent2d = block_successes(trials, "agent2d")
+    every = trials[trials.series.isin(["random", "agent2d"])]
+    return {
+        "design": compare_blocks(random[:blocks], agent2d[:blocks], "random", "agent2d", seed),
+        "all_blocks": compare_blocks(random, agent2d, "random", "agent2d", seed),
+        "all_trials": compare_trials(every[every.keeper == "random"].outcome,
+                                     every[every.keeper == "agent2d"].outcome, "random",
+                                     "agent2d")}
+
+
+def sarsa_evaluations(trials):
+    """Per Sarsa training on the server: its greedy evaluation's successes per block and
+    success rate; trainings are the ``sarsa-eval-<k>`` series."""
+    out = {}
+    for name in sorted(trials.series.unique()):
+        if name.startswith("sarsa-eval-"):
+            out[int(name.rsplit("-", 1)[1])] = block_successes(trials, "sarsa", series=name)
+    return out
+
+
+def sarsa_trainings(trials):
+    """Per training: the trials the server logged while the keeper learned (in order)."""
+    out = {}
+    for name in sorted(trials.series.unique()):
+        if name.startswith("sarsa-train-"):
+            rows = trials[trials.series == name].sort_values(["seed", "trial"])
+            out[int(name.rsplit("-", 1)[1])] = rows.outcome.to_numpy()
+    return out
+
+
+def study2(trials, seed=0):
+    """Study II on the real server (Sarsa > random): all greedy evaluation blocks of all
+    trainings against the random keeper's blocks, and all trials."""
+    evaluations = sarsa_evaluations(trials)
+    if not evaluations:
+        return {}
+    sarsa = np.concatenate(list(evaluations.values()))
+    random = block_successes(trials, "random")
+    every = trials[trials.series.str.startswith("sarsa-eval-") | (trials.series == "random")]
+    return {"all_blocks": compare_blocks(sarsa, random, "sarsa", "random", seed),
+            "all_trials": compare_trials(every[every.keeper == "sarsa"].outcome,
+                                         every[every.keeper == "random"].outcome, "sarsa",
+                                         "random")}
