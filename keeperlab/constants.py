@@ -3,7 +3,7 @@
 All values are the defaults of the server that HFO builds (mhauskn/rcssserver, based on
 rcssserver 15.2.2, ``src/serverparam.cpp``) unless a comment names another source. Lengths
 are metres, speeds metres per cycle, angles degrees, one cycle is 100 ms. Section numbers
-refer to ``shared/design/hfo-agent2d-spec.md``.
+refer to ``docs/model.md``.
 
 The numba kernels read these as module globals, which numba freezes at compile time: they are
 constants of the model, not run-time parameters (those live in :mod:`keeperlab.rules`).
@@ -11,7 +11,7 @@ constants of the model, not run-time parameters (those live in :mod:`keeperlab.r
 
 import math
 
-# --- Geometry (spec §1.1, serverparam.cpp) -------------------------------------------------
+# --- Geometry (model §1.1, serverparam.cpp) -------------------------------------------------
 PITCH_HALF_LENGTH = 52.5  # m, pitch_length / 2
 PITCH_HALF_WIDTH = 34.0  # m, pitch_width / 2
 GOAL_HALF_WIDTH = 7.01  # m, goal_width / 2
@@ -22,7 +22,7 @@ PENALTY_AREA_LENGTH = 16.5  # m
 PENALTY_AREA_HALF_WIDTH = 20.16  # m
 PENALTY_AREA_X = PITCH_HALF_LENGTH - PENALTY_AREA_LENGTH  # m, global x of the defended box edge
 
-# --- Object parameters (spec §1.2) ----------------------------------------------------------
+# --- Object parameters (model §1.2) ----------------------------------------------------------
 BALL_SIZE = 0.085  # m, ball_size
 BALL_DECAY = 0.94  # ball_decay, per cycle
 BALL_RAND = 0.05  # ball_rand, velocity noise fraction
@@ -75,7 +75,7 @@ TACKLE_CYCLES = 10  # cycles frozen after a tackle, tackle_cycles
 TACKLE_POWER_RATE = 0.027  # tackle_power_rate
 MAX_TACKLE_POWER = 100.0  # max_tackle_power
 
-# --- Derived values (spec §1.2) -------------------------------------------------------------
+# --- Derived values (model §1.2) -------------------------------------------------------------
 KICKABLE_AREA = PLAYER_SIZE + KICKABLE_MARGIN + BALL_SIZE  # 1.085 m
 CATCHABLE_REACH = math.hypot(CATCHABLE_AREA_L, CATCHABLE_AREA_W / 2.0)  # 1.30 m, librcsc
 BALL_PLAYER_COLLIDE = BALL_SIZE + PLAYER_SIZE  # 0.385 m, centre distance of contact
@@ -84,7 +84,7 @@ COLLISION_VELOCITY_FACTOR = -0.1  # v <- -0.1 v after a collision (stadium.cpp c
 MAX_DASH_ACCEL = MAX_POWER * DASH_POWER_RATE * EFFORT_MAX  # 0.6 m/cycle^2
 PLAYER_REAL_SPEED_MAX = MAX_DASH_ACCEL / (1.0 - PLAYER_DECAY)  # 1.0 m/cycle
 
-# --- HFO referee (spec §2, HFORef::analyse; bin/HFO defaults) -------------------------------
+# --- HFO referee (model §2, HFORef::analyse; bin/HFO defaults) -------------------------------
 HFO_GOAL_LINE_X = PITCH_HALF_LENGTH + BALL_SIZE  # 52.585 m, the ball must cross this x
 HFO_GOAL_MOUTH_Y = GOAL_HALF_WIDTH + GOAL_POST_RADIUS  # 7.07 m
 HFO_CAPTURE_DISTANCE = KICKABLE_AREA  # 1.085 m, server default kickable area
@@ -104,6 +104,6 @@ KEEPER_CONNECT_BODY = 180.0  # deg, right team connects facing -x
 # --- Agent2D / librcsc decision constants used by several behaviours ------------------------
 FORMATION_GOALIE_HOME_X = 50.0  # m, global; formations-dt gives the goalie (-50, 0) own frame
 FORMATION_GOALIE_HOME_Y = 0.0
-GOALIE_CATCH_DISTANCE = CATCHABLE_REACH - 0.05  # 1.25 m, RoleGoalie catch test (spec §4.1)
-INTERCEPT_MAX_CYCLES = 100  # cycles searched by Body_Intercept (spec §3.1)
-REACH_MAX_CYCLES = 50  # cycles searched by the reach estimate (spec §4.5)
+GOALIE_CATCH_DISTANCE = CATCHABLE_REACH - 0.05  # 1.25 m, RoleGoalie catch test (model §4.1)
+INTERCEPT_MAX_CYCLES = 100  # cycles searched by Body_Intercept (model §3.1)
+REACH_MAX_CYCLES = 50  # cycles searched by the reach estimate (model §4.5)

@@ -24,7 +24,7 @@ from .rules import TrialRules
 
 ENV_ID = "keeperlab/Goalkeeper-v0"
 OBSERVATIONS = ("paper", "hfo")
-HFO_FEATURES = 15  # 10 + 6 teammates x 0 + 3 opponents x 1 + 2 (spec §3.2)
+HFO_FEATURES = 15  # 10 + 6 teammates x 0 + 3 opponents x 1 + 2 (model §3.2)
 MAX_R = math.hypot(C.PITCH_HALF_LENGTH, 2 * C.PITCH_HALF_WIDTH)  # 85.9 m
 ATTACKER_UNUM = 11
 
@@ -36,7 +36,7 @@ def _scale(value, low, high):
 
 
 def hfo_defense_features(state):
-    """HFO's high-level feature vector for a lone goalie (spec §3.2), in its own frame."""
+    """HFO's high-level feature vector for a lone goalie (model §3.2), in its own frame."""
     own = lambda x, y: (-x, -y)  # noqa: E731
     kx, ky = own(state[S.KEEPER + S.PX], state[S.KEEPER + S.PY])
     bx, by = own(state[S.BX], state[S.BY])
@@ -71,7 +71,7 @@ class GoalkeeperEnv(gymnasium.Env):
     ## Observation Space
     ``observation="paper"``: ``Box(-1, 1, (6,), float32)``, the ball, keeper and attacker
     x, y normalised as HFO does (the defender's own frame). ``observation="hfo"``: HFO's
-    15 high-level defense features (spec §3.2; feature 12 is the attacker's raw unum, 11).
+    15 high-level defense features (model §3.2; feature 12 is the attacker's raw unum, 11).
 
     ## Rewards
     +1 when the trial ends in a save (CAPTURED_BY_DEFENSE, OUT_OF_BOUNDS, OUT_OF_TIME),

@@ -1,4 +1,4 @@
-"""The HFO trial rules a run is played under (``bin/HFO`` options; spec §2).
+"""The HFO trial rules a run is played under (``bin/HFO`` options; model §2).
 
 Every field defaults to HFO's own default, so ``TrialRules()`` is the paper's setting.
 """

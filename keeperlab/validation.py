@@ -33,7 +33,10 @@ from .constants import (
     BALL_RAND,
     BALL_SIZE,
     BALL_SPEED_MAX,
+    CATCH_BAN_CYCLE,
     GOAL_HALF_WIDTH,
+    GOAL_POST_X,
+    GOAL_POST_Y,
     INERTIA_MOMENT,
     KICK_RAND,
     KICKABLE_AREA,
@@ -43,18 +46,20 @@ from .constants import (
     PLAYER_SIZE,
     PLAYER_SPEED_MAX,
     STAMINA_CAPACITY,
+    TACKLE_CYCLES,
 )
 from .kernels import commands as cmd
 from .kernels import state as layout
 
 OUTCOMES = ("GOAL", "CAPTURED_BY_DEFENSE", "OUT_OF_BOUNDS", "OUT_OF_TIME")
 SYSTEMS = ("real", "simulator")
-SHOT_MIN_SPEED = 1.5  # m/cycle: the attacker's shoot generator never kicks slower (spec §5.1)
+SHOT_MIN_SPEED = 1.5  # m/cycle: the attacker's shoot generator never kicks slower (model §5.1)
 SHOT_MOUTH_MARGIN = 0.5  # m beyond each post that still counts as aimed at the goal
 COMMAND_CODES = {"": cmd.NONE, "dash": cmd.DASH, "turn": cmd.TURN, "kick": cmd.KICK,
                  "catch": cmd.CATCH, "tackle": cmd.TACKLE}
 ROUNDING = 1.5e-4  # m: the game log's 4 decimals, twice, on both axes
 MIN_TURN = 1.0  # deg: smaller turns are left out of the turn residuals
+POST_MARGIN = 1.5  # m: a step starting or ending this close to a post may bounce off it
 
 
 # --- rates ----------------------------------------------------------------------------------
@@ -228,8 +233,19 @@ _FIELDS = (("x", layout.PX), ("y", layout.PY), ("vx", layout.PVX), ("vy", layout
 _BLOCKS = (("attacker", layout.ATTACKER), ("keeper", layout.KEEPER))
 
 
+def _countdown(trace, prefix, command, cycles):
+    """Cycles left of the freeze (after a tackle) or ban (after a catch) a player's last such
+    command left at each row: ``cycles`` - cycles since it, down to 0, within a trial."""
+    keys = _trial_keys(trace)
+    last = trace.t.where(trace[f"{prefix}_command"] == command)
+    last = last.groupby([trace[k] for k in keys]).shift(1)  # a command acts from the next row
+    last = last.groupby([trace[k] for k in keys]).ffill()
+    return np.clip(cycles - (trace.t - last).fillna(np.inf).to_numpy(), 0, None)
+
+
 def trace_states(trace):
-    """keeperlab's state vectors (:mod:`keeperlab.kernels.state`) of a trace's rows."""
+    """keeperlab's state vectors (:mod:`keeperlab.kernels.state`) of a trace's rows; the
+    tackle freeze and the catch ban are counted from the commands before each row."""
     states = np.zeros((len(trace), layout.STATE_SIZE))
     for name, index in (("x", layout.BX), ("y", layout.BY), ("vx", layout.BVX),
                         ("vy", layout.BVY)):
@@ -238,6 +254,8 @@ def trace_states(trace):
         for name, field in _FIELDS:
             states[:, block + field] = trace[f"{prefix}_{name}"].to_numpy(float)
         states[:, block + layout.CAPACITY] = STAMINA_CAPACITY
+        states[:, block + layout.FROZEN] = _countdown(trace, prefix, "tackle", TACKLE_CYCLES)
+        states[:, block + layout.CATCH_BAN] = _countdown(trace, prefix, "catch", CATCH_BAN_CYCLE)
     states[:, layout.CYCLE] = trace.t.to_numpy(float)
     return states
 
@@ -279,7 +297,8 @@ def one_step(trace):
     for that step: the velocity noise radius (ball_rand or player_rand times the speed after
     the acceleration, plus the kick noise radius for a kicked ball) and, for a turn of at least
     ``MIN_TURN``, 10 % of the turn. Steps where a catch, a tackle, a collision (predicted or
-    recorded) or the end of the trial intervenes are flagged ``special`` and reported apart:
+    recorded), a goal post (the ball within ``POST_MARGIN``) or the end of the trial
+    intervenes are flagged ``special`` and reported apart:
     their outcome is not a matter of the noise bound."""
     from .kernels.replay import physics_steps
 
@@ -298,7 +317,12 @@ def one_step(trace):
                                         after.ball_y - after.keeper_y) < touching))
     special = (now.attacker_command.isin(["catch", "tackle"])
                | now.keeper_command.isin(["catch", "tackle"]))
-    out["special"] = (special | collided | overlap).to_numpy()
+    near_post = np.zeros(len(now), dtype=bool)
+    for side in (-1.0, 1.0):
+        for x, y in ((now.ball_x, now.ball_y), (after.ball_x, after.ball_y)):
+            near_post |= (np.hypot(x - GOAL_POST_X, y - side * GOAL_POST_Y)
+                          < POST_MARGIN).to_numpy()
+    out["special"] = (special | collided | overlap | near_post).to_numpy()
     objects = (("ball", layout.BX, layout.BVX, layout.BAX, BALL_RAND, BALL_SPEED_MAX),
                ("attacker", layout.ATTACKER + layout.PX, layout.ATTACKER + layout.PVX,
                 layout.ATTACKER + layout.PAX, PLAYER_RAND, PLAYER_SPEED_MAX),
@@ -568,8 +592,9 @@ def report_markdown(result, provenance, blocks, figures="figures"):
         "direction and a radius drawn uniformly from [0, bound] (bound = ball_rand 0.05 or "
         "player_rand 0.1 times the speed, plus the kick noise for a kicked ball), so a "
         "faithful physics leaves residual / bound uniform on [0, 1]: median 0.5, never above 1 "
-        "(up to the log's rounding to 0.1 mm). Steps with a catch, a tackle or a collision "
-        "are left out. The simulator's own traces (noise on) are the check of the method.", "",
+        "(up to the log's rounding to 0.1 mm). Steps with a catch, a tackle, a collision or "
+        "the ball near a post are left out. The simulator's own traces (noise on) are the "
+        "check of the method.", "",
         _table(result["residuals"], 3),
         f"![{FIGURES['validation-residuals']}]({figures}/validation-residuals.png)", "",
         "## Decisions", "",
@@ -580,6 +605,7 @@ def report_markdown(result, provenance, blocks, figures="figures"):
         "by those, not only by our model.", "",
         "Attacker, with the ball kickable or not (command kinds):", "",
         _table(result["attacker_summary"]),
+        "Rows: the real attacker's command; columns: ours in the same state.", "",
         _table(result["attacker_crosstab"].reset_index()),
         "For kicks both chose: the ball's direction differs by a median "
         f"{result['attacker']['direction gap (deg)'].median():.1f} deg and our speed by a "

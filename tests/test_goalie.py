@@ -1,5 +1,5 @@
 """The Agent2D goalkeeper: each decision of the paper's Table II true and false, and a
-situation for every path through the flowchart (spec §4)."""
+situation for every path through the flowchart (model §4)."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""The reach model against a naive pure-Python reference (spec §4.5)."""
+"""The reach model against a naive pure-Python reference (model §4.5)."""
 
 import math
 

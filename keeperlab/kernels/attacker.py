@@ -1,5 +1,5 @@
 """The lone Agent2D attacker (LARG/HFO ``sample_player`` as unum 11, ``RoleCenterForward``;
-spec §5). Global frame: it attacks +x toward the goal centre (52.5, 0).
+model §5). Global frame: it attacks +x toward the goal centre (52.5, 0).
 
 With the ball kickable it shoots when, within 30 m of the goal, one of the 25 goal-line targets
 can be reached at a speed the goalie cannot intercept (librcsc ``ShootGenerator`` scoring);
@@ -85,7 +85,7 @@ from .state import (
     STAMINA,
 )
 
-# --- shoot generator (librcsc ShootGenerator, Bhv_StrictCheckShoot; spec §5.1) --------------
+# --- shoot generator (librcsc ShootGenerator, Bhv_StrictCheckShoot; model §5.1) --------------
 SHOOT_RANGE = 30.0  # m from the goal centre
 SHOOT_TARGETS = 25
 SHOOT_MIN_SPEED = 1.5  # m/cycle
@@ -100,7 +100,7 @@ KEEP_DISTANCE = 0.6  # m from the player where a positioning kick leaves the bal
 KEEP_CANDIDATES = 16
 KICK_ACCEL_MARGIN = 0.95  # positioning kicks plan within 95 % of the available acceleration [I]
 
-# --- dribble / self-pass generators and the chain evaluator (spec §5.1; LARG/HFO
+# --- dribble / self-pass generators and the chain evaluator (model §5.1; LARG/HFO
 # src/chain_action/short_dribble_generator.cpp, self_pass_generator.cpp) --------------------
 DRIBBLE_DIRECTIONS = 16  # 22.5 deg steps relative to the body
 DRIBBLE_BACK_LIMIT = 100.0  # deg off the attacking axis excluded while the player's x < 16
@@ -443,7 +443,7 @@ def can_shoot_from(state, x, y):
 
 @kernel
 def state_value(state, x, y):
-    """Chain evaluation of the ball ending at (x, y) with the attacker (spec §5.1)."""
+    """Chain evaluation of the ball ending at (x, y) with the attacker (model §5.1)."""
     value = x + max(0.0, GOAL_VALUE_RADIUS - math.hypot(PITCH_HALF_LENGTH - x, y))
     if can_shoot_from(state, x, y):
         value += SHOOT_CHANCE_BONUS

@@ -1,5 +1,5 @@
 """The Agent2D base goalkeeper (LARG/HFO ``role_goalie.cpp``, ``bhv_goalie_chase_ball.cpp``,
-``bhv_goalie_basic_move.cpp``; spec §4; paper Table II and Fig. 9).
+``bhv_goalie_basic_move.cpp``; model §4; paper Table II and Fig. 9).
 
 Agent2D writes the goalie in its **own frame**, the global frame turned by 180 degrees:
 (x', y') = (-x, -y), its goal at x' = -52.5, "forward" +x'. The predicates here take the
@@ -77,7 +77,7 @@ N_PATHS = 11
 PATH_NAMES = ("catch", "A-F", "A-G", "A-H", "A-chase", "shot", "B", "C", "D", "E", "chase")
 CHASE_PATHS = (PATH_A_G, PATH_A_CHASE, PATH_SHOT, PATH_CHASE)
 
-# --- thresholds, own frame (spec §4.1-4.4) --------------------------------------------------
+# --- thresholds, own frame (model §4.1-4.4) --------------------------------------------------
 GOAL_X = -PITCH_HALF_LENGTH  # own-frame x of the goal line
 CATCH_BOX_X = -37.0  # penalty box shrunk by 1 m: x' in [-52.5, -37.0]
 CATCH_BOX_HALF_WIDTH = 19.16
@@ -357,7 +357,7 @@ def goalie_tackle(state, command):
 # --- Bhv_GoalieChaseBall --------------------------------------------------------------------
 @kernel
 def chase_ball(state, self_min, opp_min, command):
-    """``Bhv_GoalieChaseBall::execute`` (spec §4.3)."""
+    """``Bhv_GoalieChaseBall::execute`` (model §4.3)."""
     if goalie_tackle(state, command):
         return
     margin = penalty_threshold(state)
@@ -397,7 +397,7 @@ def chase_ball(state, self_min, opp_min, command):
 # --- Bhv_GoalieBasicMove --------------------------------------------------------------------
 @kernel
 def basic_target(state, opp_min):
-    """The basic move's own-frame target point T (spec §4.4)."""
+    """The basic move's own-frame target point T (model §4.4)."""
     opponent_kicks = attacker_can_kick(state)
     if opponent_kicks:
         bx, by = ball_own(state)
@@ -424,7 +424,7 @@ def basic_target(state, opp_min):
 
 @kernel
 def basic_dash_power(state, tx, opp_min):
-    """The basic move's dash power (spec §4.4)."""
+    """The basic move's dash power (model §4.4)."""
     kx, ky = keeper_own(state)
     bx, by = ball_own(state)
     recovery = STAMINA_INC_MAX * state[K + RECOVERY]
@@ -465,7 +465,7 @@ def ball_angle_from_goal(state):
 
 @kernel
 def basic_move(state, opp_min, command):
-    """``Bhv_GoalieBasicMove::execute`` (spec §4.4)."""
+    """``Bhv_GoalieBasicMove::execute`` (model §4.4)."""
     if goalie_tackle(state, command):
         return
     tx, ty = basic_target(state, opp_min)

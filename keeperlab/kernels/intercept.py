@@ -1,5 +1,5 @@
 """The intercept-cycle model: ball prediction and how many cycles a player needs to reach it
-(spec §4.5, librcsc ``player_intercept.cpp`` / ``self_intercept_v13.cpp``, simplified).
+(model §4.5, librcsc ``player_intercept.cpp`` / ``self_intercept_v13.cpp``, simplified).
 
 A player reaches the ball at cycle n when the ball's predicted position b_n lies within its
 control radius of the player's inertia position after n cycles, or when the turns needed to

@@ -1,5 +1,5 @@
 """The keeper's two HFO high-level actions, as HFO gives them to a learning goalie
-(LARG/HFO ``src/agent.cpp``, ``bhv_basic_move.cpp``; librcsc ``Body_Intercept2009``; spec §3.1).
+(LARG/HFO ``src/agent.cpp``, ``bhv_basic_move.cpp``; librcsc ``Body_Intercept2009``; model §3.1).
 
 ``MOVE`` is HFO's ``Bhv_BasicMove`` (not the goalie's own basic move): tackle when it would
 succeed with probability >= 0.8 while the attacker can kick, intercept when the keeper's reach
@@ -118,7 +118,7 @@ def keeper_intercept_at(state, self_min, command):
 
 @kernel
 def keeper_move(state, command):
-    """HFO's ``MOVE`` for the keeper (``Bhv_BasicMove``, spec §3.1)."""
+    """HFO's ``MOVE`` for the keeper (``Bhv_BasicMove``, model §3.1)."""
     k = KEEPER
     if try_tackle(state, k, command):
         return

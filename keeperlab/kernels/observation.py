@@ -1,5 +1,5 @@
 """The learning keeper's state variables: ball, keeper and attacker positions normalised to
-[-1, 1] as HFO's high-level defense features do (spec §3.2): in the defender's own frame,
+[-1, 1] as HFO's high-level defense features do (model §3.2): in the defender's own frame,
 x' = -x over [-57.75, 5.25] (the defended half with a 10 % margin), y' = -y over
 [-37.4, 37.4], clipped."""
 

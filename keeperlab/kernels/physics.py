@@ -1,4 +1,4 @@
-"""rcssserver physics for one ball and two players (spec §1.3-1.4, ``player.cpp``, ``object.cpp``,
+"""rcssserver physics for one ball and two players (model §1.3-1.4, ``player.cpp``, ``object.cpp``,
 ``stadium.cpp``).
 
 Commands (dash, turn, kick, catch, tackle) act on the start-of-cycle state and only accumulate
@@ -200,7 +200,7 @@ def kick(state, p, power, direction, rng, noise):
 
 @kernel
 def catch(state, p, direction):
-    """Goalie catch toward ``direction`` degrees relative to the body (spec §1.3).
+    """Goalie catch toward ``direction`` degrees relative to the body (model §1.3).
 
     Refused during the catch ban; every attempt starts a new ban. The ball, rotated into the
     catch direction, must lie in the catchable rectangle [0, 1.2] x [-0.5, 0.5]. On success the
@@ -438,7 +438,7 @@ def resolve_collisions(state):
 # --- stamina and counters -------------------------------------------------------------------
 @kernel
 def recover_stamina(state, p):
-    """End-of-cycle stamina model (spec §1.4 step 5) and the catch-ban / tackle countdowns."""
+    """End-of-cycle stamina model (model §1.4 step 5) and the catch-ban / tackle countdowns."""
     stamina = state[p + STAMINA]
     if stamina <= RECOVER_DEC_THR * STAMINA_MAX:
         state[p + RECOVERY] = max(RECOVER_MIN, state[p + RECOVERY] - RECOVER_DEC)

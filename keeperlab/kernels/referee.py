@@ -1,4 +1,4 @@
-"""HFO's referee (mhauskn/rcssserver ``HFORef``; spec §2.2-2.3): trial reset and end conditions.
+"""HFO's referee (mhauskn/rcssserver ``HFORef``; model §2.2-2.3): trial reset and end conditions.
 
 Outcome codes are HFO's ``status_t`` values.
 """

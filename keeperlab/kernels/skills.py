@@ -1,5 +1,5 @@
 """librcsc body skills shared by the attacker and the keepers: they turn a goal (a point to go
-to, a ball to intercept, an angle to face) into one body command (spec §3.1, §4.4 GoToPoint).
+to, a ball to intercept, an angle to face) into one body command (model §3.1, §4.4 GoToPoint).
 Global frame, metres, degrees.
 """
 
@@ -113,7 +113,7 @@ def go_to_point(state, p, tx, ty, tolerance, max_power, dir_threshold, back_ok, 
 
 @kernel
 def intercept_at(state, p, radius, n, command):
-    """librcsc ``Body_Intercept`` (simplified, spec §3.1), given the player's reach cycle
+    """librcsc ``Body_Intercept`` (simplified, model §3.1), given the player's reach cycle
     ``n`` (:func:`~keeperlab.kernels.intercept.reach_cycles`): go to the ball's predicted
     position at n, the earliest point the ball can be controlled with ``radius``; to the
     ball's rest point when there is none within 100 cycles; just turn to the ball when it

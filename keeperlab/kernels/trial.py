@@ -1,4 +1,4 @@
-"""One simulation cycle and whole trials, entirely in numba (spec §1.4, §2, §8).
+"""One simulation cycle and whole trials, entirely in numba (model §1.4, §2, §8).
 
 A cycle: the attacker and the keeper choose a body command from the start-of-cycle state; the
 commands are applied (attacker first; both read start-of-cycle positions); every object moves;

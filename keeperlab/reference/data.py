@@ -70,8 +70,9 @@ def traces(series, folder=None):
     path = _folder(folder) / "traces" / f"{series}.csv.gz"
     if not path.exists():
         raise ValueError(f"series {series!r} has no trace ({path.name} is missing)")
-    frame = pd.read_csv(path, keep_default_na=True)
-    for column in ("attacker_command", "keeper_command", "keeper_action"):
+    text = ("attacker_command", "keeper_command", "keeper_action")
+    frame = pd.read_csv(path, dtype={c: "object" for c in text})
+    for column in text:
         frame[column] = frame[column].fillna("")
     return frame
 

@@ -1,0 +1,100 @@
+"""The comparison machinery of paper/validation.md, checked where the answer is known: the
+simulator's own traces against its own physics, textbook intervals, and hand-made traces."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from keeperlab import validation as v
+from keeperlab.reference.study import compare_blocks, compare_trials
+from keeperlab.rules import TrialRules
+
+
+@pytest.fixture(scope="module")
+def noisy_trace():
+    return v.simulated("random", 40, 11)[0]
+
+
+def test_the_simulators_own_steps_stay_inside_the_noise_bound(noisy_trace):
+    steps = v.one_step(noisy_trace)
+    ordinary = steps[~steps.special]
+    assert len(ordinary) > 2000
+    for name in ("ball", "attacker", "keeper"):
+        moving = ordinary[ordinary[f"{name}_bound"] > 1e-3]
+        assert (moving[f"{name}_ratio"] <= 1.0 + 1e-9).all()
+        # the noise radius is uniform on [0, bound]: its median is near 0.5
+        assert 0.4 < moving[f"{name}_ratio"].median() < 0.6
+    turns = ordinary.keeper_turn_ratio.dropna()
+    assert len(turns) > 50 and (turns <= 1.0 + 1e-6).all()
+
+
+def test_without_noise_the_replay_is_exact():
+    trace = v.simulated("agent2d", 10, 3, TrialRules(noise=False))[0]
+    steps = v.one_step(trace)
+    ordinary = steps[~steps.special]
+    for name in ("ball", "attacker", "keeper"):
+        assert ordinary[f"{name}_residual"].max() < 1e-9
+
+
+def test_wilson_and_newcombe_intervals_match_the_textbook():
+    low, high = v.wilson(5, 10)
+    assert (round(low, 4), round(high, 4)) == (0.2366, 0.7634)
+    # Newcombe (1998), method 10: 56/70 against 48/80
+    outcomes = lambda saves, n: np.array(["CAPTURED_BY_DEFENSE"] * saves + ["GOAL"] * (n - saves))  # noqa: E731
+    r = compare_trials(outcomes(56, 70), outcomes(48, 80), "a", "b")
+    assert (round(r.ci_low, 4), round(r.ci_high, 4)) == (0.0524, 0.3339)
+    assert r.difference == pytest.approx(0.2) and r.p_value < 0.01
+
+
+def test_block_comparison_is_one_sided_and_reproducible():
+    better = np.array([12, 14, 11, 13, 15, 12, 14, 13])
+    worse = np.array([8, 9, 10, 7, 9, 8, 10, 9])
+    a = compare_blocks(better, worse, "x", "y", seed=1)
+    assert a == compare_blocks(better, worse, "x", "y", seed=1)
+    assert a.p_value < 0.01 and a.difference == pytest.approx(4.25)
+    assert compare_blocks(worse, better, "y", "x", seed=1).p_value > 0.9
+
+
+def _trials(system, keeper, outcomes):
+    return pd.DataFrame({"system": system, "keeper": keeper, "outcome": outcomes,
+                         "cycles": np.arange(len(outcomes)) + 50})
+
+
+def test_rate_tables_and_target_verdicts():
+    trials = pd.concat([_trials("real", "k", ["GOAL"] * 60 + ["CAPTURED_BY_DEFENSE"] * 40),
+                        _trials("simulator", "k", ["GOAL"] * 62 + ["CAPTURED_BY_DEFENSE"] * 36
+                                + ["OUT_OF_BOUNDS"] * 2)])
+    table = v.outcome_table(trials)
+    real = table[table.system == "real"].iloc[0]
+    assert real["success %"] == 40 and real["CAPTURED_BY_DEFENSE %"] == 40
+    tests = v.rate_tests(trials)
+    assert tests["success gap (points)"].iloc[0] == pytest.approx(-2.0)
+    assert tests["largest share gap (points)"].iloc[0] == pytest.approx(4.0)
+    verdict = v.verdicts(table, tests).iloc[0]
+    assert verdict["inside the targets"] == "yes"
+    worse = pd.concat([trials[trials.system == "real"],
+                       _trials("simulator", "k", ["GOAL"] * 50 + ["CAPTURED_BY_DEFENSE"] * 50)])
+    assert v.verdicts(v.outcome_table(worse), v.rate_tests(worse)).iloc[0][
+        "inside the targets"] == "no (success, share)"
+
+
+def _row(**values):
+    base = {"trial": 1, "t": 0, "ball_x": 40.0, "ball_y": 0.0, "ball_vx": 0.0, "ball_vy": 0.0,
+            "attacker_x": 39.6, "attacker_y": 0.0, "keeper_x": 50.0, "keeper_y": 1.0,
+            "attacker_command": "kick", "keeper_command": "dash"}
+    base.update(values)
+    return base
+
+
+def test_a_shot_is_a_fast_kick_toward_the_mouth():
+    trace = pd.DataFrame([
+        _row(t=0), _row(t=1, ball_x=42.8, ball_vx=2.8 * 0.94, attacker_command="dash"),
+        _row(t=2, ball_x=45.0, ball_vx=2.0, attacker_command="kick"),
+        _row(t=3, ball_x=45.9, ball_vx=0.9 * 0.94, ball_vy=0.9 * 0.94, attacker_command="")])
+    kicks = v.kicks(trace)
+    assert kicks.shot.tolist() == [True, False]
+    assert kicks.speed.iloc[0] == pytest.approx(2.8)
+    assert kicks.keeper_from_line.iloc[0] == pytest.approx(2.5)
+    assert kicks.angle_to_keeper.iloc[0] == pytest.approx(math.degrees(math.atan2(1, 10)))
