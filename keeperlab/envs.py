@@ -141,8 +141,18 @@ class GoalkeeperEnv(gymnasium.Env):
         super().reset(seed=seed)
         if seed is not None:
             self._state = kt.new_state()
-        reset_field(self._state, self._rules, self.np_random)
-        return self._observe(), {"outcome": Outcome.IN_GAME.name}
+        outcome = Outcome.IN_GAME
+        while True:
+            reset_field(self._state, self._rules, self.np_random)
+            # HFO's NOOP steps at a trial's start (TrialRules.agent_start_noops): the agent's
+            # first observation comes after them; a trial that ends during them is replaced
+            # by the next one, as HFO's agent never sees it
+            while outcome == IN_GAME and kt.in_agent_start(self._state, self._rules):
+                outcome = kt.step_cycle(self._state, self._rules, kt.BEHAVIOUR_NOOP,
+                                        self.np_random, self._commands, self._decisions)
+            if outcome == IN_GAME:
+                return self._observe(), {"outcome": Outcome.IN_GAME.name}
+            outcome = Outcome.IN_GAME
 
     def step(self, action):
         if not self.action_space.contains(action):

@@ -31,6 +31,12 @@ class TrialRules:
         vision: agents decide on rcssserver's quantised vision of the ball and the other
             player (:mod:`keeperlab.kernels.perception`) instead of the full state (False,
             the default; HFO's players see through noisy vision, a simplification).
+        agent_start_noops: cycles at the start of a trial in which a keeper played through
+            HFO's agent interface (MOVE, INTERCEPT, random, Sarsa; not the Agent2D goalie)
+            sends no command: ``HFOEnvironment::step`` takes three NOOP steps after every
+            terminal status (LARG/HFO src/HFO.cpp:147-153), the first of which falls before
+            the server's reset. 2, as measured on the real server's logs (the agent's first
+            action is received two cycles after a trial starts).
     """
 
     ball_x_min: float = 0.0
@@ -43,6 +49,7 @@ class TrialRules:
     noise: bool = True
     carry_body_angle: bool = True
     vision: bool = False
+    agent_start_noops: int = 2
 
     def __post_init__(self):
         for name in ("ball_x_min", "ball_x_max", "ball_y_min", "ball_y_max"):
@@ -59,7 +66,8 @@ class TrialRules:
                 "ball_y_min and ball_y_max must satisfy -1 <= ball_y_min <= ball_y_max <= 1, "
                 f"got {self.ball_y_min!r} and {self.ball_y_max!r}"
             )
-        for name, low in (("offense_on_ball", 0), ("untouched_time", 1), ("trial_time", 1)):
+        for name, low in (("offense_on_ball", 0), ("untouched_time", 1), ("trial_time", 1),
+                          ("agent_start_noops", 0)):
             check_int(name, getattr(self, name), low)
         for name in ("noise", "carry_body_angle", "vision"):
             if not isinstance(getattr(self, name), bool):
@@ -78,6 +86,7 @@ class TrialRules:
         values[rp.NOISE] = 1.0 if self.noise else 0.0
         values[rp.CARRY_BODY_ANGLE] = 1.0 if self.carry_body_angle else 0.0
         values[rp.VISION] = 1.0 if self.vision else 0.0
+        values[rp.AGENT_NOOPS] = self.agent_start_noops
         return values
 
     def to_dict(self):

@@ -152,6 +152,9 @@ class Trial:
     ...     pass
 
     Positions (:attr:`ball`, :attr:`keeper`, :attr:`attacker`) are global-frame metres.
+    MOVE and INTERCEPT are HFO agent actions: in the first ``rules.agent_start_noops``
+    cycles of a trial the keeper sends nothing, as HFO's agent is still taking its NOOP
+    steps then; AGENT2D is the goalie NPC, which acts from the first cycle.
     """
 
     def __init__(self, rules=TrialRules(), seed=0):

@@ -1,12 +1,26 @@
 """The lone Agent2D attacker (LARG/HFO ``sample_player`` as unum 11, ``RoleCenterForward``;
 model §5). Global frame: it attacks +x toward the goal centre (52.5, 0).
 
-With the ball kickable it shoots when, within 30 m of the goal, one of the 25 goal-line targets
-can be reached at a speed the goalie cannot intercept (librcsc ``ShootGenerator`` scoring);
-otherwise it picks the best short dribble or self-pass by the value of the state it leads to
-(``Bhv_ChainAction``, searched one action deep), or holds the ball when nothing is safe.
-Without the ball it finishes its queued dribble run, else intercepts (``Bhv_BasicMove``).
-The attacker's decisions are deterministic given the state; all randomness is the server's.
+Every cycle, as ``SamplePlayer::doPreprocess`` and the role do (HFO src/sample_player.cpp):
+
+1. with the ball kickable, **shoot** when, within 30 m of the goal, a course to one of 25
+   goal-line targets exists that the goalie cannot catch (``ShootGenerator``,
+   ``Bhv_StrictCheckShoot``); the shot is re-planned every cycle and kicked with
+   ``Body_SmartKick`` (:mod:`keeperlab.kernels.kick_table`);
+2. else go on with a queued **dribble intention** (``IntentionNormalDribble``: the planned
+   turns and dashes after a dribble kick), which is cancelled when the goalie comes close to
+   the ball, when a turn is no longer needed, when a dash would lose the ball, or, with the
+   ball kickable again, when the chain search prefers another action;
+3. else, with the ball kickable, ``Bhv_ChainAction``: turn toward the attack when facing
+   away from it with nobody near, otherwise the best short dribble or self-pass by the chain
+   evaluator's value of the state it ends in, if it beats the current state (a dribble after
+   which a shot is possible wins outright: the chain [dribble, shoot]), otherwise hold the
+   ball (``Body_HoldBall2008``);
+4. else ``Bhv_BasicMove``: intercept when self_min <= 3 or self_min < opp_min + 3, otherwise
+   head for the ball's rest point.
+
+The attacker decides on the state it is given (the true state, or what it sees); all
+randomness is the server's.
 """
 
 import math
@@ -16,35 +30,45 @@ import numpy as np
 from ..constants import (
     BALL_ACCEL_MAX,
     BALL_DECAY,
+    BALL_RAND,
+    BALL_SIZE,
     BALL_SPEED_MAX,
+    CATCHABLE_REACH,
     DASH_POWER_RATE,
     GOAL_HALF_WIDTH,
     INERTIA_MOMENT,
     INTERCEPT_MAX_CYCLES,
+    KICK_RAND,
     KICKABLE_AREA,
+    KICKABLE_MARGIN,
     MAX_DASH_ACCEL,
     MAX_MOMENT,
     MAX_POWER,
+    PENALTY_AREA_HALF_WIDTH,
+    PENALTY_AREA_X,
     PITCH_HALF_LENGTH,
     PITCH_HALF_WIDTH,
     PLAYER_DECAY,
+    PLAYER_RAND,
     PLAYER_REAL_SPEED_MAX,
+    PLAYER_SIZE,
     STAMINA_INC_MAX,
+    TACKLE_DIST,
+    TACKLE_WIDTH,
 )
 from . import commands as cmd
 from .geometry import direction_deg, normalize_deg, unit_deg
 from .intercept import (
-    MIN_TURN_TOLERANCE,
     ball_rest_position,
     ball_travel_factor,
-    can_reach_point,
-    dash_cycles,
+    cycles_to_reach_distance,
     player_travel_factor,
+    predict_player_turn_cycle,
     reach_cycles,
-    turn_cycles,
 )
 from .jit import kernel
 from .keeper_actions import goalie_control_radius, keeper_self_min
+from .kick_table import max_speed_along, plan_kicks
 from .physics import kick_power_rate, kick_rate_at
 from .skills import (
     GO_TO_DIR_THRESHOLD,
@@ -53,7 +77,7 @@ from .skills import (
     normal_dash_power,
     safety_dash_power,
     set_command,
-    turn_to_angle,
+    turn_moment_for,
     turn_to_point,
 )
 from .state import (
@@ -66,15 +90,12 @@ from .state import (
     EFFORT,
     FROZEN,
     INT_DASHES,
-    INT_DIR,
-    INT_KICKS,
-    INT_SPEED,
     INT_TURNS,
     INT_TX,
     INT_TY,
     INTENTION,
-    INTENTION_RUN,
-    INTENTION_SHOOT,
+    INTENTION_DRIBBLE,
+    INTENTION_TURN,
     KEEPER,
     NO_INTENTION,
     PVX,
@@ -85,23 +106,23 @@ from .state import (
     STAMINA,
 )
 
-# --- shoot generator (librcsc ShootGenerator, Bhv_StrictCheckShoot; model §5.1) --------------
-SHOOT_RANGE = 30.0  # m from the goal centre
+# --- shoot generator (HFO src/chain_action/shoot_generator.cpp, bhv_strict_check_shoot.cpp;
+# model §5.1) ------------------------------------------------------------------------------
+SHOOT_RANGE = 30.0  # m from the goal centre (shoot_generator.cpp:135-143)
 SHOOT_TARGETS = 25
 SHOOT_MIN_SPEED = 1.5  # m/cycle
 SHOOT_SPEED_STEP = 0.3  # m/cycle
-SHOOT_GOALIE_BUFFER = 0.15  # m added to the goalie's control radius
-SHOOT_MAYBE_CYCLES = 1  # cycles of slack that make a goalie reach "maybe" [I: full state]
+SHOOT_GOALIE_BUFFER = 0.15  # m, CONTROL_AREA_BUF (shoot_generator.cpp:452)
+SHOOT_GOALIE_SEEN_NOISE = 0.02  # of the goalie's distance, seen_dist_noise (:472)
+SHOOT_GOALIE_DASH_CONTROL = 0.9  # dash distance less 0.9 control (:527-534)
+SHOOT_GOALIE_MIN_X = 6.0  # m, their penalty-area line - 30 (:386-402)
 SHOOT_CLOSE_X = 51.5  # m, targets move behind the line when the ball is this close
 SHOOT_CLOSE_TARGET_DX = 1.5
-ONE_KICK_FRACTION = 0.99  # one kick is enough when it gives 99 % of the chosen speed
-SMART_KICK_MAX_KICKS = 3  # Body_SmartKick
-KEEP_DISTANCE = 0.6  # m from the player where a positioning kick leaves the ball [I]
-KEEP_CANDIDATES = 16
-KICK_ACCEL_MARGIN = 0.95  # positioning kicks plan within 95 % of the available acceleration [I]
+ONE_KICK_FRACTION = 0.99  # Bhv_StrictCheckShoot: one kick when it gives 99 % of the speed
+SMART_KICK_MAX_KICKS = 3  # Body_SmartKick's max steps for a shot
 
-# --- dribble / self-pass generators and the chain evaluator (model §5.1; LARG/HFO
-# src/chain_action/short_dribble_generator.cpp, self_pass_generator.cpp) --------------------
+# --- dribble generators and the chain search (HFO src/chain_action/short_dribble_generator.cpp,
+# self_pass_generator.cpp, action_chain_graph.cpp, sample_field_evaluator.cpp) ---------------
 DRIBBLE_DIRECTIONS = 16  # 22.5 deg steps relative to the body
 DRIBBLE_BACK_LIMIT = 100.0  # deg off the attacking axis excluded while the player's x < 16
 DRIBBLE_BACK_LIMIT_X = 16.0  # m
@@ -109,9 +130,12 @@ DRIBBLE_DASHES_MAX = 4
 DRIBBLE_DASHES_MIN = 2
 DRIBBLE_TURN_TOLERANCE = 10.0  # deg left for the dash direction to absorb
 DRIBBLE_MAX_TURNS = 2
-DRIBBLE_TRAP_AHEAD = 0.525  # m, player_size + 0.2 kickable_margin + ball_size
+DRIBBLE_TRAP_AHEAD = PLAYER_SIZE + 0.2 * KICKABLE_MARGIN + BALL_SIZE  # 0.525 m
+DRIBBLE_STAMINA_RESERVE = 2400.0 + 300.0  # recover_dec_thr value + 300 (short dribble)
+DRIBBLE_OPPONENT_RANGE = 20.0  # m: farther opponents are not checked
+DRIBBLE_BEHIND = -4.0  # m: opponents this far behind the kick are ignored
 FIELD_MARGIN = 1.0  # m, trap points stay inside |x| <= 51.5, |y| <= 33
-KICK_COLLISION_DISTANCE = 0.485  # m, ball and player next positions: sizes + 0.1
+KICK_COLLISION_DISTANCE = PLAYER_SIZE + BALL_SIZE + 0.1  # 0.485 m
 SELF_PASS_DIRECTIONS = 60  # 6 deg steps relative to the body, at most one turn
 SELF_PASS_ANGLE_LIMIT = 85.0  # deg off the axis while ball x < 41
 SELF_PASS_ANGLE_LIMIT_X = 41.0  # m, their penalty-area line + 5
@@ -119,37 +143,54 @@ SELF_PASS_MIN_DASHES = 5
 SELF_PASS_MAX_DASH = 20  # dashes when ball x >= 20 (13 below 10, 15 below 20)
 SELF_PASS_MAX_TURNS = 1
 SELF_PASS_MAX_COURSES = 10  # courses kept per direction
-RUN_STAMINA_RESERVE = 2400.0 + 350.0  # recover_dec_thr x stamina_max + 350
-RUN_GOAL_LINE_MARGIN = 2.5  # m, runs stop past x = 50
+SELF_PASS_STAMINA_RESERVE = 2400.0 + 350.0  # recover_dec_thr value + 350
+RUN_GOAL_LINE_MARGIN = 2.5  # m, self-pass runs stop past x = 50
 RUN_TOUCHLINE_MARGIN = 3.0  # m
-SHOOT_CHANCE_DISTANCE = 17.0  # m, "can shoot from" radius of the chain evaluator
+CHAIN_MAX_EVALUATIONS = 500  # ActionChainGraph DEFAULT_MAX_EVALUATE_LIMIT
+MAX_CANDIDATES = DRIBBLE_DIRECTIONS * 3 + SELF_PASS_DIRECTIONS * SELF_PASS_MAX_COURSES + 1
+SHOOT_CHANCE_DISTANCE = 17.0  # m, FieldAnalyzer::can_shoot_from radius
 SHOOT_CHANCE_POST_MARGIN = 0.5  # m each side
 SHOOT_CHANCE_CLEAR_ANGLE = 20.0  # deg beyond the goalie's hidden cone
-GOALIE_HIDDEN_HALF_WIDTH = 1.2  # m, the cone half-angle is asin(1.2 / distance)
+GOALIE_HIDDEN_HALF_WIDTH = 1.2  # m, catchable_area_l: the cone half-angle is asin(1.2 / d)
 SHOOT_CHANCE_BONUS = 1.0e6
+SELF_HOLDER_BONUS = 5.0e5
+SHOOT_CHAIN_VALUE = 1.0e7  # a chain that ends in a shot: the ball "in the goal"
 GOAL_VALUE_RADIUS = 40.0  # m: value = x + max(0, 40 - distance to goal)
+
+# --- IntentionNormalDribble (HFO src/chain_action/bhv_normal_dribble.cpp:116-548) ----------
+GOALIE_NEAR_BALL = CATCHABLE_REACH + 1.05  # m, goalie vs ball with the next ball in the area
+OPPONENT_NEAR_BALL = KICKABLE_AREA + 0.2  # m
+OPPONENT_NEAR_NEXT_BALL = 1.05 + KICKABLE_AREA + 0.3  # m
+OPPONENT_LINE_CLEAR = 1.2  # m: the opponent's body line passes this far from the ball
+OPPONENT_TOO_CLOSE = 0.6 + 1.2  # m
+TARGET_REACHED = 1.0  # m: ball and player this close to the target end the dribble
+TURN_DONE_MIN = 15.0  # deg: a planned turn smaller than max(15, atan2(0.5, d)) ends it
+
+# --- Body_HoldBall2008 (librcsc rcsc/action/body_hold_ball2008.cpp) ------------------------
+HOLD_FACE_X = PITCH_HALF_LENGTH - 5.0  # m: the hold turns to face (47.5, 0)
+HOLD_FRONT = PLAYER_SIZE + BALL_SIZE + 0.05  # m ahead of the player (keepFront)
+HOLD_DIRECTIONS = 20
+HOLD_RADII = (0.4, 0.6, 0.8)  # of kickable_margin beyond the sizes
+HOLD_SAFE = 100.0  # evaluateKeepPoint: a point is safe at 100
+HOLD_OPPONENT_RANGE = TACKLE_DIST + 1.05 + 1.0  # m from the ball
+
+# --- Bhv_ChainAction::doTurnToForward (HFO src/chain_action/bhv_chain_action.cpp:355-642) --
+FORWARD_POINT_X = 42.0  # m: turn to (42, y / 2)
+FORWARD_TURN_ANGLE = 110.0  # deg off the forward point
+FORWARD_CLEAR_DISTANCE = 4.0  # m: no opponent this close
+FORWARD_KEEP_DISTANCE = PLAYER_SIZE + 0.5 * KICKABLE_MARGIN + BALL_SIZE  # 0.735 m
+FORWARD_KEEP_DIRECTIONS = 12
 
 NOT_FOUND = -1.0e300
 
 # what the attacker decided this cycle (attacker_command's return value)
 DECISION_SHOOT, DECISION_SHORT_DRIBBLE, DECISION_SELF_PASS, DECISION_HOLD = 1, 2, 3, 4
-DECISION_RUN, DECISION_INTERCEPT, DECISION_GO_TO = 5, 6, 7
+DECISION_RUN, DECISION_INTERCEPT, DECISION_GO_TO, DECISION_TURN = 5, 6, 7, 8
 DECISION_NAMES = ("", "shoot", "short dribble", "self-pass", "hold", "dribble run",
-                  "intercept", "go to ball")
+                  "intercept", "go to ball", "turn forward")
 
 
 # --- kick helpers ---------------------------------------------------------------------------
-@kernel
-def max_speed_along(vx, vy, accel, ux, uy):
-    """Largest speed s with |s u - v| <= accel (one kick from ball velocity v), capped at 3.0;
-    0 when no kick can send the ball along u."""
-    along = vx * ux + vy * uy
-    perp2 = vx * vx + vy * vy - along * along
-    if accel * accel < perp2:
-        return 0.0
-    return min(along + math.sqrt(accel * accel - perp2), BALL_SPEED_MAX)
-
-
 @kernel
 def kick_accel_max(state, p):
     return min(MAX_POWER * kick_power_rate(state, p), BALL_ACCEL_MAX)
@@ -174,33 +215,94 @@ def kick_to_velocity(state, p, vx, vy, command):
 
 # --- shooting -------------------------------------------------------------------------------
 @kernel
-def goalie_reach_on_course(state, angle, speed, length):
-    """Whether the goalie reaches a shot along ``angle`` at ``speed`` before it has travelled
-    ``length``: 0 never, 1 maybe (within SHOOT_MAYBE_CYCLES of slack), 2 reaches. The control
-    radius is the catchable reach inside the penalty area, else the kickable area, plus a
-    0.15 m buffer."""
-    ux, uy = unit_deg(angle)
+def goalie_ignored_by_shot(state, p, angle):
+    """``ShootGenerator::createShoot`` leaves the goalie out of a course when it is tackling,
+    is short of their penalty-area line - 30 (x < 6), wide of the penalty area, or more than
+    90 deg off the shot as seen from the kicker (HFO src/chain_action/shoot_generator.cpp:
+    386-402)."""
     k = KEEPER
+    if state[k + FROZEN] > 0.0:
+        return True
+    if state[k + PX] < SHOOT_GOALIE_MIN_X or abs(state[k + PY]) > PENALTY_AREA_HALF_WIDTH:
+        return True
+    seen = direction_deg(state[k + PX] - state[p + PX], state[k + PY] - state[p + PY])
+    return abs(normalize_deg(angle - seen)) > 90.0
+
+
+@kernel
+def maybe_goalie_catch(state, p, angle, speed, length):
+    """librcsc ``ShootGenerator::maybeGoalieCatch`` (shoot_generator.cpp:445-611) for a shot
+    along ``angle`` at first ``speed`` to a target ``length`` m away: 2 if the goalie
+    catches it, 1 if it may ("goalie never reach" cleared), 0 if it never reaches it.
+
+    With the goalie's position known this cycle (position count 0): it cannot catch a shot
+    it is more than 1 m behind; from the cycle its lateral distance allows, it catches the
+    ball when its inertia point is within control + 0.15 (control = 1.30 in the penalty
+    area, with 2 % of its distance from the kicker taken off as seeing noise, else 1.085),
+    or when its turns (``predict_player_turn_cycle`` with control + 0.1, back dash allowed;
+    +1 cycle when it turns) and dashes over (distance - 0.9 control) x 0.999 fit into the
+    cycle (outside the area one cycle less). In the area a reach within one cycle more
+    makes it "maybe"."""
+    k = KEEPER
+    if goalie_ignored_by_shot(state, p, angle):
+        return 0
+    ux, uy = unit_deg(angle)
+    gx = state[k + PX] - state[BX]
+    gy = state[k + PY] - state[BY]
+    along = gx * ux + gy * uy
+    if along < -1.0:
+        return 0  # FieldAnalyzer::estimate_min_reach_cycle: behind the start
+    min_cycle = max(1, int(math.floor(abs(-gx * uy + gy * ux) / PLAYER_REAL_SPEED_MAX)))
+    reach_step = int(math.ceil(ball_cycles_to_travel(speed, length)))
+    noise = SHOOT_GOALIE_SEEN_NOISE * math.hypot(state[k + PX] - state[p + PX],
+                                                 state[k + PY] - state[p + PY])
     gvx = state[k + PVX]
     gvy = state[k + PVY]
     gspeed = math.hypot(gvx, gvy)
     maybe = 0
-    for n in range(1, INTERCEPT_MAX_CYCLES + 1):
-        player_f = player_travel_factor(n)
-        travelled = speed * ball_travel_factor(n)
+    for cycle in range(min_cycle, reach_step):
+        travelled = speed * ball_travel_factor(cycle)
         bx = state[BX] + ux * travelled
         by = state[BY] + uy * travelled
-        radius = SHOOT_GOALIE_BUFFER + goalie_control_radius(bx, by)
-        ix = state[k + PX] + gvx * player_f
-        iy = state[k + PY] + gvy * player_f
-        if maybe == 0 and can_reach_point(ix, iy, state[k + BODY], gspeed, bx, by, radius,
-                                          n + SHOOT_MAYBE_CYCLES):
-            maybe = 1
-        if maybe == 1 and can_reach_point(ix, iy, state[k + BODY], gspeed, bx, by, radius, n):
-            return 2
-        if travelled >= length:
+        if bx > PITCH_HALF_LENGTH:
             break
+        in_area = bx > PENALTY_AREA_X and abs(by) < PENALTY_AREA_HALF_WIDTH
+        control = CATCHABLE_REACH if in_area else KICKABLE_AREA
+        f = player_travel_factor(cycle)
+        ix = state[k + PX] + gvx * f
+        iy = state[k + PY] + gvy * f
+        target_dist = math.hypot(bx - ix, by - iy)
+        if in_area:
+            target_dist -= noise
+        if target_dist - control - SHOOT_GOALIE_BUFFER < 0.001:
+            return 2
+        dash_dist = target_dist
+        if cycle > 1:
+            dash_dist = (dash_dist - SHOOT_GOALIE_DASH_CONTROL * control) * 0.999
+        n_dash = cycles_to_reach_distance(dash_dist)
+        if n_dash > cycle:
+            continue
+        n_turn = predict_player_turn_cycle(state[k + BODY], gspeed, target_dist,
+                                           direction_deg(bx - ix, by - iy), control + 0.1, True)
+        n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
+        bonus = 0 if in_area else -1
+        if n_step <= cycle + bonus:
+            return 2
+        if in_area and n_step <= cycle + 1:
+            maybe = 1
     return maybe
+
+
+@kernel
+def ball_cycles_to_travel(speed, length):
+    """librcsc ``calc_length_geom_series``: cycles for a ball leaving at ``speed`` to cover
+    ``length`` (a large number when it never does)."""
+    if speed <= 0.0:
+        return 1.0e6
+    rest = 1.0 - length * (1.0 - BALL_DECAY) / speed
+    if rest <= 0.0:
+        return 1.0e6
+    return math.log(rest) / math.log(BALL_DECAY)
 
 
 @kernel
@@ -236,11 +338,11 @@ def best_shot(state, p):
         speed = max((length + 5.0) * (1.0 - BALL_DECAY), one, SHOOT_MIN_SPEED)
         speed = min(speed, BALL_SPEED_MAX)
         while True:
-            reach = goalie_reach_on_course(state, angle, speed, length)
+            reach = maybe_goalie_catch(state, p, angle, speed, length)
             if reach < 2:
                 never = reach == 0
                 score = 1.0 + 100.0  # no field opponent in 1v1 reaches it
-                if one >= ONE_KICK_FRACTION * speed:
+                if speed <= one + 0.001:  # a one-step kick (kick_step_ 1)
                     score += 50.0
                 if never:
                     score += 100.0
@@ -265,54 +367,34 @@ def best_shot(state, p):
 
 
 @kernel
-def smart_kick(state, p, angle, speed, kicks_left, command):
-    """``Body_SmartKick`` reduced to a search over one positioning kick [I]: kick now when a
-    single kick reaches 99 % of ``speed`` (or when this is the last kick allowed); otherwise
-    leave the ball at the point around the player's next position from which the next kick
-    can reach the highest speed along ``angle``, if that beats kicking now.
-    Returns True when this kick is the final one."""
-    ux, uy = unit_deg(angle)
-    accel_now = kick_accel_max(state, p)
-    now = max_speed_along(state[BVX], state[BVY], accel_now, ux, uy)
-    if now >= ONE_KICK_FRACTION * speed or kicks_left <= 1:
-        s = min(now, speed)
-        kick_to_velocity(state, p, ux * s, uy * s, command)
-        return True
-    nx = state[p + PX] + state[p + PVX]
-    ny = state[p + PY] + state[p + PVY]
-    best = now
-    best_vx = 0.0
-    best_vy = 0.0
-    body = state[p + BODY]
-    for i in range(KEEP_CANDIDATES):
-        cx, cy = unit_deg(360.0 * i / KEEP_CANDIDATES)
-        qx = nx + KEEP_DISTANCE * cx
-        qy = ny + KEEP_DISTANCE * cy
-        vx = qx - state[BX]
-        vy = qy - state[BY]
-        if math.hypot(vx - state[BVX], vy - state[BVY]) > KICK_ACCEL_MARGIN * accel_now:
-            continue
-        rate = kick_rate_at(KEEP_DISTANCE, normalize_deg(360.0 * i / KEEP_CANDIDATES - body))
-        later = max_speed_along(BALL_DECAY * vx, BALL_DECAY * vy,
-                                min(MAX_POWER * rate, BALL_ACCEL_MAX), ux, uy)
-        if later > best:
-            best = later
-            best_vx = vx
-            best_vy = vy
-    if best <= now:
-        kick_to_velocity(state, p, ux * now, uy * now, command)
-        return True
-    kick_to_velocity(state, p, best_vx, best_vy, command)
-    return False
+def do_shoot(state, p, command):
+    """``SamplePlayer::doShoot``: the best course, kicked at once when one kick gives 99 % of
+    its speed (at the one-kick maximum), otherwise with ``Body_SmartKick`` in up to three
+    kicks (bhv_strict_check_shoot.cpp:54-137). True when a kick was sent."""
+    if math.hypot(PITCH_HALF_LENGTH - state[p + PX], state[p + PY]) > SHOOT_RANGE:
+        return False
+    score, tx, ty, speed, one = best_shot(state, p)
+    if score == NOT_FOUND:
+        return False
+    angle = direction_deg(tx - state[BX], ty - state[BY])
+    if one > ONE_KICK_FRACTION * speed:
+        _, reached, _, vx, vy = plan_kicks(state, p, angle, one, one * ONE_KICK_FRACTION - 1e-4, 1)
+    else:
+        _, reached, _, vx, vy = plan_kicks(state, p, angle, speed, speed * ONE_KICK_FRACTION,
+                                           SMART_KICK_MAX_KICKS)
+        if reached < ONE_KICK_FRACTION * speed - 1e-9:
+            return False  # Body_SmartKick fails: its hold kick is overwritten by the chain
+    kick_to_velocity(state, p, vx, vy, command)
+    return True
 
 
-# --- dribbling ------------------------------------------------------------------------------
+# --- the dribble generators -----------------------------------------------------------------
 @kernel
-def self_positions(state, p, ux, uy, turns, max_dashes, out):
+def self_positions(state, p, ux, uy, turns, max_dashes, reserve, stop_at_edges, out):
     """librcsc ``createSelfCache``: the player's positions after the kick cycle (row 0), each
-    turn and each full-power dash along (ux, uy), stopping when stamina would fall under the
-    recovery threshold + 350, past x = 50, or within 3 m of a touchline while heading out.
-    Fills ``out[i] = (x, y)`` and returns the number of rows written."""
+    turn and each full-power dash along (ux, uy), the dash power keeping ``reserve`` stamina;
+    with ``stop_at_edges`` (the self-pass's cache) also stopping past x = 50 or within 3 m of
+    a touchline while heading out. Fills ``out[i] = (x, y)``, returns the rows written."""
     x = state[p + PX] + state[p + PVX]
     y = state[p + PY] + state[p + PVY]
     vx = state[p + PVX] * PLAYER_DECAY
@@ -330,18 +412,19 @@ def self_positions(state, p, ux, uy, turns, max_dashes, out):
         out[rows, 1] = y
         rows += 1
     for _ in range(max_dashes):
-        if stamina < RUN_STAMINA_RESERVE:
+        if stop_at_edges and stamina < reserve:
             break
-        power = min(MAX_POWER, stamina - RUN_STAMINA_RESERVE)
+        power = min(MAX_POWER, max(0.0, stamina - reserve))
         accel = power * DASH_POWER_RATE * state[p + EFFORT]
         vx += accel * ux
         vy += accel * uy
         x += vx
         y += vy
-        if x > PITCH_HALF_LENGTH - RUN_GOAL_LINE_MARGIN:
-            break
-        if abs(y) > PITCH_HALF_WIDTH - RUN_TOUCHLINE_MARGIN and y * uy > 0.0:
-            break
+        if stop_at_edges:
+            if x > PITCH_HALF_LENGTH - RUN_GOAL_LINE_MARGIN:
+                break
+            if abs(y) > PITCH_HALF_WIDTH - RUN_TOUCHLINE_MARGIN and y * uy > 0.0:
+                break
         vx *= PLAYER_DECAY
         vy *= PLAYER_DECAY
         stamina += STAMINA_INC_MAX * state[p + RECOVERY] - power
@@ -352,36 +435,78 @@ def self_positions(state, p, ux, uy, turns, max_dashes, out):
 
 
 @kernel
-def goalie_reaches_first(state, p, tx, ty, self_step):
-    """librcsc ``SelfPassGenerator::checkOpponent`` against the goalie: whether it can reach
-    (tx, ty) no later than the attacker's ``self_step`` cycles, given its bonus steps (one for
-    a target short of x = 27 and one when the goalie stands ahead along the kick; with full
-    state the position-count bonuses are zero, and a tackling goalie loses five cycles)."""
+def in_penalty_area(x, y):
+    return x > PENALTY_AREA_X and abs(y) < PENALTY_AREA_HALF_WIDTH
+
+
+@kernel
+def short_dribble_goalie_first(state, p, tx, ty, step):
+    """``ShortDribbleGenerator::checkOpponent`` against the goalie (short_dribble_generator.cpp:
+    716-865): whether it gets to the trap point (tx, ty) no later than ``step`` cycles. Its
+    inertia point after ``step`` cycles is compared with the trap point: control (1.30 m for
+    a trap point in the area, else 1.085 m) already covers it, or its turns (back dash
+    allowed) and dashes over (distance - control / 2 - 0.2), plus one cycle when it turns,
+    less its bonus (+1 for a trap short of x = 30, +1 more short of 0; -5 while tackling)
+    fit into ``step``. Goalies more than 20 m from the kicker or 4 m behind the kick are
+    ignored."""
     k = KEEPER
-    gx = state[k + PX]
-    gy = state[k + PY]
-    control = goalie_control_radius(tx, ty)
-    f = player_travel_factor(self_step)
+    gx, gy = state[k + PX], state[k + PY]
+    if math.hypot(gx - state[p + PX], gy - state[p + PY]) > DRIBBLE_OPPONENT_RANGE:
+        return False
+    ux, uy = unit_deg(direction_deg(tx - state[BX], ty - state[BY]))
+    if (gx - state[BX]) * ux + (gy - state[BY]) * uy < DRIBBLE_BEHIND:
+        return False
+    control = CATCHABLE_REACH if in_penalty_area(tx, ty) else KICKABLE_AREA
+    f = player_travel_factor(step)
     ox = gx + state[k + PVX] * f
     oy = gy + state[k + PVY] * f
     target_dist = math.hypot(tx - ox, ty - oy)
-    if target_dist > PLAYER_REAL_SPEED_MAX * self_step + control:
+    if target_dist - control < 0.001:
+        return True
+    n_dash = cycles_to_reach_distance(target_dist - 0.5 * control - 0.2)
+    n_turn = predict_player_turn_cycle(state[k + BODY], math.hypot(state[k + PVX], state[k + PVY]),
+                                       target_dist, direction_deg(tx - ox, ty - oy), control, True)
+    n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
+    bonus = 0
+    if tx < 30.0:
+        bonus += 1
+    if tx < 0.0:
+        bonus += 1
+    if state[k + FROZEN] > 0.0:
+        bonus = -5
+    return n_step - bonus <= step
+
+
+@kernel
+def self_pass_goalie_first(state, p, tx, ty, step):
+    """``SelfPassGenerator::checkOpponent`` against the goalie (self_pass_generator.cpp:582-784):
+    whether it reaches the receive point (tx, ty) no later than the attacker's ``step``
+    cycles. Its inertia point after ``step`` cycles; out of reach beyond 1 m/cycle x step +
+    control; else its turns (no back dash) and dashes over (distance - control - 0.2 - 1 % of
+    its distance from the kicker), plus one cycle when it turns, less its bonus (+1 short of
+    x = 27 and +1 when it stands more than 0.8 m ahead along the kick, else no bonus; -5 while
+    tackling) fit into ``step``. Goalies more than 4 m behind the kick are ignored."""
+    k = KEEPER
+    gx, gy = state[k + PX], state[k + PY]
+    control = goalie_control_radius(tx, ty)
+    f = player_travel_factor(step)
+    ox = gx + state[k + PVX] * f
+    oy = gy + state[k + PVY] * f
+    target_dist = math.hypot(tx - ox, ty - oy)
+    if target_dist > PLAYER_REAL_SPEED_MAX * step + control:
         return False  # too far to matter (tested first: it needs no trigonometry)
     ux, uy = unit_deg(direction_deg(tx - state[BX], ty - state[BY]))
     rel_x = (gx - state[BX]) * ux + (gy - state[BY]) * uy
-    if rel_x < -4.0:
-        return False  # far behind the ball: ignored
+    if rel_x < DRIBBLE_BEHIND:
+        return False
     if target_dist - control < 0.001:
         return True
     dash_dist = target_dist - control - 0.2
     dash_dist -= 0.01 * math.hypot(gx - state[p + PX], gy - state[p + PY])
-    opp_dash = dash_cycles(dash_dist)
-    error = abs(normalize_deg(direction_deg(tx - ox, ty - oy) - state[k + BODY]))
-    tolerance = max(MIN_TURN_TOLERANCE, math.degrees(math.asin(min(1.0, control / target_dist))))
-    opp_turn = 0
-    if error > tolerance:
-        opp_turn = turn_cycles(error - tolerance, math.hypot(state[k + PVX], state[k + PVY]))
-    opp_step = opp_dash + opp_turn + (1 if opp_turn > 0 else 0)
+    n_dash = cycles_to_reach_distance(dash_dist)
+    n_turn = predict_player_turn_cycle(state[k + BODY], math.hypot(state[k + PVX], state[k + PVY]),
+                                       target_dist, direction_deg(tx - ox, ty - oy), control, False)
+    n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
     bonus = 0
     if tx < 27.0:
         bonus += 1
@@ -391,12 +516,13 @@ def goalie_reaches_first(state, p, tx, ty, self_step):
         bonus += 1
     else:
         bonus = 0
-    return opp_step - bonus <= self_step
+    return n_step - bonus <= step
 
 
 @kernel
 def goalie_controls_next(state, bx, by):
-    """The goalie could control the ball at (bx, by) next cycle, standing or after one dash."""
+    """``SelfPassGenerator::canKick``'s opponent test: the goalie could control the ball at
+    (bx, by) next cycle, standing (control + 0.1) or after one dash along its body."""
     k = KEEPER
     control = goalie_control_radius(bx, by)
     nx = state[k + PX] + state[k + PVX]
@@ -422,8 +548,10 @@ def kick_velocity_to(state, tx, ty, cycles):
 
 @kernel
 def can_shoot_from(state, x, y):
-    """The chain evaluator's shoot chance: within 17 m of the goal and some direction between
-    the posts (narrowed 0.5 m) at least 20 degrees clear of the goalie's hidden cone."""
+    """``FieldAnalyzer::can_shoot_from`` for the kicker itself: within 17 m of the goal and
+    some direction between the posts (narrowed 0.5 m) at least 20 degrees clear of the
+    goalie's hidden cone, whose half-angle is asin(1.2 / its distance) (field_analyzer.cpp:
+    565-701)."""
     if math.hypot(PITCH_HALF_LENGTH - x, y) > SHOOT_CHANCE_DISTANCE:
         return False
     k = KEEPER
@@ -443,32 +571,41 @@ def can_shoot_from(state, x, y):
 
 @kernel
 def state_value(state, x, y):
-    """Chain evaluation of the ball ending at (x, y) with the attacker (model §5.1)."""
+    """``SampleFieldEvaluator`` of the attacker holding the ball at (x, y): ball x +
+    max(0, 40 - distance to the goal) + 10^6 if it can shoot from there + 5 x 10^5 for the
+    holder being the player itself (sample_field_evaluator.cpp:100-214)."""
     value = x + max(0.0, GOAL_VALUE_RADIUS - math.hypot(PITCH_HALF_LENGTH - x, y))
     if can_shoot_from(state, x, y):
         value += SHOOT_CHANCE_BONUS
-    return value
+    return value + SELF_HOLDER_BONUS
+
+
+# candidate rows of collect_dribbles
+C_VALUE, C_VX, C_VY, C_TX, C_TY, C_TURNS, C_DASHES, C_KIND, C_GOAL = range(9)
 
 
 @kernel
-def best_dribble(state, p):
-    """Best short dribble or self-pass by the value of its end state (librcsc
-    ``ShortDribbleGenerator`` and ``SelfPassGenerator`` scored by the chain evaluator, one
-    action deep): (value, ball vx, ball vy, run angle, turns, dashes, decision code); value is
-    ``NOT_FOUND`` when no course is kickable and safe from the goalie."""
-    best = NOT_FOUND
-    best_vx = 0.0
-    best_vy = 0.0
-    best_angle = 0.0
-    best_turns = 0
-    best_dashes = 0
-    best_kind = DECISION_HOLD
+def _add(out, n, value, vx, vy, tx, ty, turns, dashes, kind):
+    out[n, C_VALUE] = value
+    out[n, C_VX] = vx
+    out[n, C_VY] = vy
+    out[n, C_TX] = tx
+    out[n, C_TY] = ty
+    out[n, C_TURNS] = turns
+    out[n, C_DASHES] = dashes
+    out[n, C_KIND] = kind
+    out[n, C_GOAL] = math.hypot(PITCH_HALF_LENGTH - tx, ty)
+    return n + 1
+
+
+@kernel
+def short_dribbles(state, p, cache, out, n):
+    """``ShortDribbleGenerator::createCourses``: one kick to a trap point 0.525 m ahead of
+    the player after its turns (at most 2) and 4, 3 or 2 dashes, in 16 directions off the
+    body; rows appended to ``out`` from ``n``. Returns the new count."""
     rate = kick_power_rate(state, p)
-    accel_max = kick_accel_max(state, p)
     body = state[p + BODY]
-    cache = np.empty((SELF_PASS_MAX_DASH + SELF_PASS_MAX_TURNS + 1, 2))
     slowed = math.hypot(state[p + PVX], state[p + PVY]) * PLAYER_DECAY  # after the kick cycle
-    # short dribbles: one kick to a trap point 0.525 m ahead after the turns and 2-4 dashes
     for i in range(DRIBBLE_DIRECTIONS):
         offset = 360.0 * i / DRIBBLE_DIRECTIONS
         angle = normalize_deg(body + offset)
@@ -485,7 +622,8 @@ def best_dribble(state, p):
             continue
         angle = normalize_deg(angle - left if offset < 180.0 else angle + left)
         ux, uy = unit_deg(angle)
-        rows = self_positions(state, p, ux, uy, turns, DRIBBLE_DASHES_MAX, cache)
+        rows = self_positions(state, p, ux, uy, turns, DRIBBLE_DASHES_MAX,
+                              DRIBBLE_STAMINA_RESERVE, False, cache)
         for dashes in range(DRIBBLE_DASHES_MAX, DRIBBLE_DASHES_MIN - 1, -1):
             if turns + dashes >= rows:
                 continue
@@ -501,14 +639,21 @@ def best_dribble(state, p):
             next_gap = math.hypot(state[BX] + vx - cache[0, 0], state[BY] + vy - cache[0, 1])
             if next_gap < KICK_COLLISION_DISTANCE:
                 continue
-            if goalie_reaches_first(state, p, tx, ty, cycles):
+            if short_dribble_goalie_first(state, p, tx, ty, cycles):
                 continue
-            value = state_value(state, tx, ty)
-            if value > best:
-                best, best_vx, best_vy = value, vx, vy
-                best_angle, best_turns, best_dashes = angle, turns, dashes
-                best_kind = DECISION_SHORT_DRIBBLE
-    # self-passes: the ball kicked ahead to where the player will be after 5..max_dash dashes
+            n = _add(out, n, state_value(state, tx, ty), vx, vy, tx, ty, turns, dashes,
+                     DECISION_SHORT_DRIBBLE)
+    return n
+
+
+@kernel
+def self_passes(state, p, cache, out, n):
+    """``SelfPassGenerator::createCourses``: the ball kicked ahead to where the player will
+    be after 5..max_dash dashes (at most one turn, 60 directions, at most 10 courses each);
+    rows appended to ``out`` from ``n``. Returns the new count."""
+    accel_max = kick_accel_max(state, p)
+    body = state[p + BODY]
+    slowed = math.hypot(state[p + PVX], state[p + PVY]) * PLAYER_DECAY
     x = state[BX]
     max_dash = 13 if x < 10.0 else (15 if x < 20.0 else SELF_PASS_MAX_DASH)
     max_turn = MAX_MOMENT / (1.0 + INERTIA_MOMENT * slowed)
@@ -523,7 +668,8 @@ def best_dribble(state, p):
         if x < SELF_PASS_ANGLE_LIMIT_X and abs(angle) > SELF_PASS_ANGLE_LIMIT:
             continue
         ux, uy = unit_deg(angle)
-        rows = self_positions(state, p, ux, uy, turns, max_dash, cache)
+        rows = self_positions(state, p, ux, uy, turns, max_dash, SELF_PASS_STAMINA_RESERVE,
+                              True, cache)
         dashes = rows - 1 - turns
         found = 0
         step = 2
@@ -541,102 +687,348 @@ def best_dribble(state, p):
             if (reachable
                     and next_gap >= KICK_COLLISION_DISTANCE
                     and not goalie_controls_next(state, state[BX] + vx, state[BY] + vy)
-                    and not goalie_reaches_first(state, p, tx, ty, cycles)):
+                    and not self_pass_goalie_first(state, p, tx, ty, cycles)):
                 found += 1
-                value = state_value(state, tx, ty)
-                if value > best:
-                    best, best_vx, best_vy = value, vx, vy
-                    best_angle, best_turns, best_dashes = angle, turns, dashes
-                    best_kind = DECISION_SELF_PASS
+                n = _add(out, n, state_value(state, tx, ty), vx, vy, tx, ty, turns, dashes,
+                         DECISION_SELF_PASS)
             dashes -= step
-    return best, best_vx, best_vy, best_angle, best_turns, best_dashes, best_kind
+    return n
+
+
+@kernel
+def _sorted_by_goal_distance(out, start, stop):
+    """Indices of the rows start..stop-1 by the target's distance to the goal (the
+    generators' order, stable)."""
+    return start + np.argsort(out[start:stop, C_GOAL], kind="mergesort")
+
+
+@kernel
+def chain_search(state, p, queued, qx, qy, out):
+    """``ActionChainGraph``'s best-first search over the chains [], [dribble] and
+    [dribble, shoot] (action_chain_graph.cpp:395-534): the current state is the baseline,
+    a candidate must beat the best so far strictly, the candidates come in the generators'
+    order (the queued dribble of an intention first, then short dribbles and self-passes
+    each by their target's distance to the goal) until 500 evaluations, and a dribble whose
+    end state allows a shot is extended by one ([dribble, shoot], valued as the ball in the
+    goal). Returns the chosen row of ``out`` (-1: none beats the current state; -2: the
+    queued dribble)."""
+    cache = np.empty((SELF_PASS_MAX_DASH + SELF_PASS_MAX_TURNS + 1, 2))
+    n_short = short_dribbles(state, p, cache, out, 0)
+    n = self_passes(state, p, cache, out, n_short)
+    order = np.concatenate((_sorted_by_goal_distance(out, 0, n_short),
+                            _sorted_by_goal_distance(out, n_short, n)))
+    best = state_value(state, state[p + PX], state[p + PY])
+    chosen = -1
+    evaluated = 1
+    queued_value = NOT_FOUND
+    if queued:
+        queued_value = state_value(state, qx, qy)
+        evaluated += 1
+        if queued_value > best:
+            best, chosen = queued_value, -2
+    for k in range(n):
+        if evaluated >= CHAIN_MAX_EVALUATIONS:
+            return chosen
+        row = order[k]
+        evaluated += 1
+        if out[row, C_VALUE] > best:
+            best, chosen = out[row, C_VALUE], row
+    # depth 2: the chains pop best first; the first whose end state allows a shot wins
+    top = NOT_FOUND
+    winner = -3
+    if queued and can_shoot_from(state, qx, qy):
+        top, winner = queued_value, -2
+    for k in range(n):
+        row = order[k]
+        if out[row, C_VALUE] > top and can_shoot_from(state, out[row, C_TX], out[row, C_TY]):
+            top, winner = out[row, C_VALUE], row
+    if winner != -3 and SHOOT_CHAIN_VALUE > best:
+        return winner
+    return chosen
+
+
+# --- holding the ball (librcsc Body_HoldBall2008) -------------------------------------------
+@kernel
+def keep_point_score(state, x, y):
+    """``Body_HoldBall2008::evaluateKeepPoint`` with the goalie (body_hold_ball2008.cpp:534-736):
+    100, less 100 / 50 / 25 when its next position is within half its control / control + 0.1
+    / tackle distance - 0.2 of the point, less 20 / 10 when its body line passes within
+    0.8 control / control, less 30 when its tackle there would succeed with more than 0.7,
+    less 20 / 10 when one dash brings it within control / tackle reach."""
+    k = KEEPER
+    score = HOLD_SAFE
+    if math.hypot(state[k + PX] - state[BX], state[k + PY] - state[BY]) > HOLD_OPPONENT_RANGE:
+        return score
+    if state[k + FROZEN] > 0.0:
+        return score
+    nx = state[k + PX] + state[k + PVX]
+    ny = state[k + PY] + state[k + PVY]
+    control = CATCHABLE_REACH if (in_penalty_area(nx, ny) and in_penalty_area(x, y)) else KICKABLE_AREA
+    d = math.hypot(x - nx, y - ny)
+    if d < 0.5 * control:
+        score -= 100.0
+    elif d < control + 0.1:
+        score -= 50.0
+    elif d < TACKLE_DIST - 0.2:
+        score -= 25.0
+    ux, uy = unit_deg(state[k + BODY])
+    along = (x - nx) * ux + (y - ny) * uy
+    across = -(x - nx) * uy + (y - ny) * ux
+    if abs(across) < 0.8 * control and along > 0.0:
+        score -= 20.0
+    elif abs(across) < control and along > 0.0:
+        score -= 10.0
+    if along > 0.0 and 1.0 - ((along / TACKLE_DIST) ** 6 + (abs(across) / TACKLE_WIDTH) ** 6) > 0.7:
+        score -= 30.0
+    if abs(across) < control and along > 0.0 and (
+            along < MAX_DASH_ACCEL or math.hypot(along - MAX_DASH_ACCEL, across) < control + 0.1):
+        score -= 20.0
+    elif abs(across) < 0.7 * TACKLE_WIDTH and along > 0.0 and along - MAX_DASH_ACCEL < TACKLE_DIST - 0.25:
+        score -= 10.0
+    return score
 
 
 @kernel
 def hold_ball(state, p, command):
-    """Keep the ball next to the player on the side away from the goalie (the hold branch of
-    ``Bhv_BasicOffensiveKick``)."""
+    """``Body_HoldBall2008`` (body_hold_ball2008.cpp:74-119): turn toward (47.5, 0) without
+    kicking when the ball stays kickable and its next position is safe; else keep it just in
+    front (when safe and one kick does it); else kick it to the best of 60 keep points around
+    the player's next position (safe ones by their kick rate, others by their score);
+    else stop it."""
+    mx = state[p + PX] + state[p + PVX]
+    my = state[p + PY] + state[p + PVY]
+    bnx = state[BX] + state[BVX]
+    bny = state[BY] + state[BVY]
+    ball_speed = math.hypot(state[BVX], state[BVY])
+    my_speed = math.hypot(state[p + PVX], state[p + PVY])
+    margin = KICKABLE_AREA - my_speed * PLAYER_RAND - ball_speed * BALL_RAND - 0.15
+    if abs(bnx) < PITCH_HALF_LENGTH and abs(bny) < PITCH_HALF_WIDTH and \
+            math.hypot(bnx - mx, bny - my) <= margin:
+        fx = state[p + PX] + state[p + PVX] / (1.0 - PLAYER_DECAY)
+        fy = state[p + PY] + state[p + PVY] / (1.0 - PLAYER_DECAY)
+        face = direction_deg(HOLD_FACE_X - fx, -fy)
+        if abs(normalize_deg(face - state[p + BODY])) > 5.0 and \
+                keep_point_score(state, bnx, bny) >= HOLD_SAFE:
+            set_command(command, cmd.TURN, turn_moment_for(state, p, normalize_deg(
+                face - state[p + BODY])), 0.0)
+            return
+    accel_max = kick_accel_max(state, p)
+    ux, uy = unit_deg(state[p + BODY])
+    fx = mx + HOLD_FRONT * ux
+    fy = my + HOLD_FRONT * uy
+    if math.hypot(fx - state[BX] - state[BVX], fy - state[BY] - state[BVY]) <= accel_max and \
+            keep_point_score(state, fx, fy) >= HOLD_SAFE:
+        kick_to_velocity(state, p, fx - state[BX], fy - state[BY], command)
+        return
+    best = NOT_FOUND
+    best_x = 0.0
+    best_y = 0.0
+    for r in HOLD_RADII:
+        radius = PLAYER_SIZE + BALL_SIZE + r * KICKABLE_MARGIN
+        for i in range(HOLD_DIRECTIONS):
+            angle = -180.0 + 360.0 * i / HOLD_DIRECTIONS
+            cx, cy = unit_deg(angle)
+            x = mx + radius * cx
+            y = my + radius * cy
+            if abs(x) > PITCH_HALF_LENGTH - 0.2 or abs(y) > PITCH_HALF_WIDTH - 0.2:
+                continue
+            move = math.hypot(x - state[BX], y - state[BY])
+            if math.hypot(x - state[BX] - state[BVX], y - state[BY] - state[BVY]) > accel_max:
+                continue
+            rate = kick_rate_at(radius, normalize_deg(angle - state[p + BODY]))
+            if move * BALL_DECAY > MAX_POWER * rate:
+                continue
+            if r > HOLD_RADII[0]:
+                noise = (my_speed * PLAYER_RAND + move * BALL_RAND
+                         + KICK_RAND * (move / accel_max) * 2.0) * 0.95
+                if noise > KICKABLE_AREA - radius - 0.1:
+                    continue
+            score = keep_point_score(state, x, y)
+            score += rate * 1000.0 if score >= HOLD_SAFE else math.hypot(x - state[BX],
+                                                                          y - state[BY])
+            if score > best:
+                best, best_x, best_y = score, x, y
+    if best > NOT_FOUND:
+        kick_to_velocity(state, p, best_x - state[BX], best_y - state[BY], command)
+        return
+    # Body_StopBall: the ball's velocity taken away
+    kick_to_velocity(state, p, 0.0, 0.0, command)
+
+
+# --- turning toward the attack (Bhv_ChainAction::doTurnToForward) -------------------------
+@kernel
+def turn_to_forward(state, p, command):
+    """Facing more than 110 deg away from (42, 0) with the goalie over 4 m away: turn toward
+    (42, y / 2) when the ball stays kickable, else kick the ball to the keep point around the
+    player where the goalie is slowest to reach it, and turn next cycle
+    (bhv_chain_action.cpp:355-642). True when it acted."""
     k = KEEPER
-    nx = state[p + PX] + state[p + PVX]
-    ny = state[p + PY] + state[p + PVY]
-    away = direction_deg(state[p + PX] - state[k + PX], state[p + PY] - state[k + PY])
-    ux, uy = unit_deg(away)
-    kick_to_velocity(state, p, nx + KEEP_DISTANCE * ux - state[BX],
-                     ny + KEEP_DISTANCE * uy - state[BY], command)
+    forward = direction_deg(FORWARD_POINT_X - state[p + PX], -state[p + PY])
+    if abs(normalize_deg(forward - state[p + BODY])) < FORWARD_TURN_ANGLE:
+        return False
+    if math.hypot(state[k + PX] - state[p + PX], state[k + PY] - state[p + PY]) < \
+            FORWARD_CLEAR_DISTANCE:
+        return False
+    face_x = FORWARD_POINT_X
+    face_y = 0.5 * state[p + PY]
+    mx = state[p + PX] + state[p + PVX]
+    my = state[p + PY] + state[p + PVY]
+    margin = (KICKABLE_AREA - math.hypot(state[p + PVX], state[p + PVY]) * PLAYER_RAND
+              - math.hypot(state[BVX], state[BVY]) * BALL_RAND - 0.2)
+    if math.hypot(state[BX] + state[BVX] - mx, state[BY] + state[BVY] - my) < margin:
+        turn_to_point(state, p, face_x, face_y, command)
+        return True
+    # getKeepBallVel: around the player's position two cycles ahead
+    cx = mx + state[p + PVX] * PLAYER_DECAY
+    cy = my + state[p + PVY] * PLAYER_DECAY
+    accel_max = kick_accel_max(state, p)
+    best_reach = -1.0
+    best_speed = 0.0
+    best_vx = 0.0
+    best_vy = 0.0
+    for i in range(FORWARD_KEEP_DIRECTIONS):
+        ux, uy = unit_deg(360.0 * i / FORWARD_KEEP_DIRECTIONS)
+        x = cx + FORWARD_KEEP_DISTANCE * ux
+        y = cy + FORWARD_KEEP_DISTANCE * uy
+        vx, vy = kick_velocity_to(state, x, y, 2)
+        if math.hypot(vx - state[BVX], vy - state[BVY]) > accel_max:
+            continue
+        reach = math.hypot(x - state[k + PX], y - state[k + PY])  # the goalie's distance
+        speed = math.hypot(vx, vy)
+        if reach > best_reach + 1e-9 or (abs(reach - best_reach) <= 1e-9 and speed < best_speed):
+            best_reach, best_speed, best_vx, best_vy = reach, speed, vx, vy
+    if best_reach < 0.0:
+        hold_ball(state, p, command)
+        return True
+    kick_to_velocity(state, p, best_vx, best_vy, command)
+    state[INTENTION] = INTENTION_TURN
+    state[INT_TX] = face_x
+    state[INT_TY] = face_y
+    return True
+
+
+# --- IntentionNormalDribble ---------------------------------------------------------------
+@kernel
+def dribble_intention_ends(state, p):
+    """``IntentionNormalDribble::finished``: nothing queued, the ball and the player both
+    within 1 m of the target, or the ball about to cross a boundary (bhv_normal_dribble.cpp:
+    116-173)."""
+    if state[INT_TURNS] + state[INT_DASHES] <= 0:
+        return True
+    tx, ty = state[INT_TX], state[INT_TY]
+    if math.hypot(state[BX] - tx, state[BY] - ty) < TARGET_REACHED and \
+            math.hypot(state[p + PX] - tx, state[p + PY] - ty) < TARGET_REACHED:
+        return True
+    bnx = state[BX] + state[BVX]
+    bny = state[BY] + state[BVY]
+    return abs(bnx) > PITCH_HALF_LENGTH - 0.5 or abs(bny) > PITCH_HALF_WIDTH - 0.5
+
+
+@kernel
+def goalie_threatens_dribble(state):
+    """``IntentionNormalDribble::checkOpponent`` (bhv_normal_dribble.cpp:329-418): the goalie
+    within 1.30 + 1.05 m of the ball with the next ball in the area; within 1.285 m of the
+    ball; or within 2.435 m of the next ball with its body line passing within 1.2 m of it
+    and itself within 1.8 m of it (only the goalie within 5 m of the kicker counts for the
+    last two)."""
+    k = KEEPER
+    p = ATTACKER
+    bnx = state[BX] + state[BVX]
+    bny = state[BY] + state[BVY]
+    to_ball = math.hypot(state[k + PX] - state[BX], state[k + PY] - state[BY])
+    if in_penalty_area(bnx, bny) and to_ball < GOALIE_NEAR_BALL:
+        return True
+    if math.hypot(state[k + PX] - state[p + PX], state[k + PY] - state[p + PY]) > 5.0:
+        return False
+    if to_ball < OPPONENT_NEAR_BALL:
+        return True
+    if math.hypot(state[k + PX] - bnx, state[k + PY] - bny) >= OPPONENT_NEAR_NEXT_BALL:
+        return False
+    ox = state[k + PX] + state[k + PVX]
+    oy = state[k + PY] + state[k + PVY]
+    ux, uy = unit_deg(state[k + BODY])
+    line = abs(-(bnx - ox) * uy + (bny - oy) * ux)
+    if line > OPPONENT_LINE_CLEAR:
+        return False
+    return math.hypot(bnx - ox, bny - oy) < OPPONENT_TOO_CLOSE
+
+
+@kernel
+def dribble_step(state, p, command):
+    """One step of the queued turns and dashes (``IntentionNormalDribble::doTurn`` /
+    ``doDash``, bhv_normal_dribble.cpp:425-548); False, clearing the queue, when the turn is
+    no longer needed or the dash would lose the ball."""
+    tx, ty = state[INT_TX], state[INT_TY]
+    if state[INT_TURNS] > 0:
+        state[INT_TURNS] -= 1
+        n = int(state[INT_TURNS] + state[INT_DASHES])
+        f = player_travel_factor(n)
+        ix = state[p + PX] + state[p + PVX] * f
+        iy = state[p + PY] + state[p + PVY] * f
+        diff = normalize_deg(direction_deg(tx - ix, ty - iy) - state[p + BODY])
+        if abs(diff) < max(TURN_DONE_MIN, math.degrees(math.atan2(0.5, math.hypot(tx - ix,
+                                                                             ty - iy)))):
+            return False
+        set_command(command, cmd.TURN, turn_moment_for(state, p, diff), 0.0)
+        return True
+    state[INT_DASHES] -= 1
+    power = safety_dash_power(state, p, MAX_POWER)
+    ux, uy = unit_deg(state[p + BODY])
+    accel = power * DASH_POWER_RATE * state[p + EFFORT]
+    mx = state[p + PX] + state[p + PVX] + accel * ux
+    my = state[p + PY] + state[p + PVY] + accel * uy
+    dx = state[BX] + state[BVX] - mx
+    dy = state[BY] + state[BVY] - my
+    rel_x = dx * ux + dy * uy
+    rel_y = -dx * uy + dy * ux
+    dist = math.hypot(dx, dy)
+    if dist < PLAYER_SIZE + BALL_SIZE or abs(rel_y) > KICKABLE_AREA - 0.1:
+        return False
+    if state[INT_DASHES] <= 0 and dist > KICKABLE_AREA - 0.15:
+        return False
+    if state[INT_DASHES] > 0 and abs(math.degrees(math.atan2(rel_y, rel_x))) > 90.0 and \
+            dist > KICKABLE_AREA - 0.2:
+        return False
+    set_command(command, cmd.DASH, power, 0.0)
+    return True
+
+
+@kernel
+def start_dribble(state, out, row, command):
+    """The kick of a chosen dribble, and its intention."""
+    p = ATTACKER
+    kick_to_velocity(state, p, out[row, C_VX], out[row, C_VY], command)
+    state[INTENTION] = INTENTION_DRIBBLE
+    state[INT_TX] = out[row, C_TX]
+    state[INT_TY] = out[row, C_TY]
+    state[INT_TURNS] = out[row, C_TURNS]
+    state[INT_DASHES] = out[row, C_DASHES]
+    return int(out[row, C_KIND])
 
 
 # --- the decision ---------------------------------------------------------------------------
 @kernel
-def start_shot(state, p, tx, ty, speed, command):
-    angle = direction_deg(tx - state[BX], ty - state[BY])
-    final = smart_kick(state, p, angle, speed, SMART_KICK_MAX_KICKS, command)
-    if final:
-        state[INTENTION] = NO_INTENTION
-    else:
-        state[INTENTION] = INTENTION_SHOOT
-        state[INT_TX] = tx
-        state[INT_TY] = ty
-        state[INT_SPEED] = speed
-        state[INT_KICKS] = SMART_KICK_MAX_KICKS - 1
-
-
-@kernel
-def with_ball(state, command):
-    """The attacker's kick decision when the ball is kickable; returns its decision code."""
-    p = ATTACKER
-    if state[INTENTION] == INTENTION_SHOOT and state[INT_KICKS] > 0:
-        angle = direction_deg(state[INT_TX] - state[BX], state[INT_TY] - state[BY])
-        final = smart_kick(state, p, angle, state[INT_SPEED], int(state[INT_KICKS]), command)
-        state[INT_KICKS] -= 1
-        if final:
-            state[INTENTION] = NO_INTENTION
-        return DECISION_SHOOT
+def execute_chain(state, p, row, out, command):
+    """``Bhv_ChainAction::execute`` with the chain search's choice ``row`` (-1: hold): first
+    the turn toward the attack, then the chosen dribble's kick, or ``Body_HoldBall``."""
+    if turn_to_forward(state, p, command):
+        return DECISION_TURN
+    if row >= 0:
+        return start_dribble(state, out, row, command)
     state[INTENTION] = NO_INTENTION
-    if math.hypot(PITCH_HALF_LENGTH - state[p + PX], state[p + PY]) <= SHOOT_RANGE:
-        score, tx, ty, speed, one = best_shot(state, p)
-        if score > NOT_FOUND:
-            if one >= ONE_KICK_FRACTION * speed:
-                speed = one  # one kick suffices: kick at the one-kick maximum
-            start_shot(state, p, tx, ty, speed, command)
-            return DECISION_SHOOT
-    value, vx, vy, angle, turns, dashes, kind = best_dribble(state, p)
-    if value > NOT_FOUND:
-        kick_to_velocity(state, p, vx, vy, command)
-        state[INTENTION] = INTENTION_RUN
-        state[INT_DIR] = angle
-        state[INT_TURNS] = turns
-        state[INT_DASHES] = dashes
-        return kind
     hold_ball(state, p, command)
     return DECISION_HOLD
 
 
 @kernel
-def without_ball(state, command):
-    """Queued dribble run (turns, then full dashes), else ``Bhv_BasicMove``: intercept when
-    self_min <= 3 or self_min < opp_min + 3; otherwise head for the ball's rest point.
-    Returns the decision code."""
-    p = ATTACKER
-    if state[INTENTION] == INTENTION_RUN:
-        if state[INT_TURNS] > 0:
-            turn_to_angle(state, p, state[INT_DIR], command)
-            state[INT_TURNS] -= 1
-            return DECISION_RUN
-        if state[INT_DASHES] > 0:
-            error = normalize_deg(state[INT_DIR] - state[p + BODY])
-            set_command(command, cmd.DASH, safety_dash_power(state, p, MAX_POWER), error)
-            state[INT_DASHES] -= 1
-            return DECISION_RUN
-    state[INTENTION] = NO_INTENTION
-    self_min = reach_cycles(state, p, KICKABLE_AREA, INTERCEPT_MAX_CYCLES)
-    if self_min <= 3 or self_min < keeper_self_min(state) + 3:
-        intercept_at(state, p, KICKABLE_AREA, self_min, command)
-        return DECISION_INTERCEPT
-    tx, ty = ball_rest_position(state)
-    if not go_to_point(state, p, tx, ty, KICKABLE_AREA, normal_dash_power(state, p),
-                       GO_TO_DIR_THRESHOLD, False, command):
-        turn_to_point(state, p, state[BX], state[BY], command)
-    return DECISION_GO_TO
+def queued_dash(state, p, command):
+    """``Bhv_NormalDribble`` re-executing the queued dribble the chain search kept (kick and
+    turns done): a full-power dash and the intention with one dash less
+    (bhv_normal_dribble.cpp:647-678)."""
+    set_command(command, cmd.DASH, MAX_POWER, 0.0)
+    state[INTENTION] = INTENTION_DRIBBLE
+    state[INT_DASHES] = max(0.0, state[INT_DASHES] - 1.0)
+    return DECISION_RUN
 
 
 @kernel
@@ -644,6 +1036,41 @@ def attacker_command(state, command):
     """The attacker's body command for this cycle; returns its decision code (DECISION_*)."""
     set_command(command, cmd.NONE, 0.0, 0.0)
     p = ATTACKER
-    if math.hypot(state[BX] - state[p + PX], state[BY] - state[p + PY]) <= KICKABLE_AREA:
-        return with_ball(state, command)
-    return without_ball(state, command)
+    kickable = math.hypot(state[BX] - state[p + PX], state[BY] - state[p + PY]) <= KICKABLE_AREA
+    if kickable and do_shoot(state, p, command):
+        state[INTENTION] = NO_INTENTION
+        return DECISION_SHOOT
+    out = np.empty((MAX_CANDIDATES, 9))
+    if state[INTENTION] == INTENTION_TURN:
+        state[INTENTION] = NO_INTENTION
+        if kickable:
+            turn_to_point(state, p, state[INT_TX], state[INT_TY], command)
+            return DECISION_TURN
+    queued_best = False
+    if state[INTENTION] == INTENTION_DRIBBLE:
+        if not dribble_intention_ends(state, p):
+            if kickable and state[INT_TURNS] <= 0:
+                row = chain_search(state, p, True, state[INT_TX], state[INT_TY], out)
+                if row != -2:
+                    state[INTENTION] = NO_INTENTION
+                    return execute_chain(state, p, row, out, command)
+                queued_best = True
+            if not goalie_threatens_dribble(state) and dribble_step(state, p, command):
+                return DECISION_RUN
+        if queued_best:
+            # the chain search of this cycle keeps the queued dribble: Bhv_ChainAction runs it
+            if turn_to_forward(state, p, command):
+                return DECISION_TURN
+            return queued_dash(state, p, command)
+        state[INTENTION] = NO_INTENTION
+    if kickable:
+        return execute_chain(state, p, chain_search(state, p, False, 0.0, 0.0, out), out, command)
+    self_min = reach_cycles(state, p, KICKABLE_AREA, INTERCEPT_MAX_CYCLES)
+    if self_min <= 3 or self_min < keeper_self_min(state) + 3:
+        intercept_at(state, p, KICKABLE_AREA, self_min, command)
+        return DECISION_INTERCEPT
+    tx, ty = ball_rest_position(state)
+    if not go_to_point(state, p, tx, ty, KICKABLE_AREA, normal_dash_power(state, p, False),
+                       GO_TO_DIR_THRESHOLD, False, command):
+        turn_to_point(state, p, state[BX], state[BY], command)
+    return DECISION_GO_TO

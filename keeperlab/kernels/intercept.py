@@ -102,6 +102,37 @@ def dash_cycles(distance):
 
 
 @kernel
+def cycles_to_reach_distance(distance):
+    """librcsc ``PlayerType::cyclesToReachDistance``: full-power dashes from rest to cover
+    ``distance`` m, with its 1 mm tolerance (common/player_type.cpp:640-665)."""
+    if distance <= 0.001:
+        return 0
+    return dash_cycles(distance - 0.001)
+
+
+@kernel
+def predict_player_turn_cycle(body, speed, distance, target_angle, dist_thr, back_dash):
+    """librcsc ``FieldAnalyzer::predict_player_turn_cycle`` (HFO src/chain_action/
+    field_analyzer.cpp:110-154): the turns a player with ``body`` (deg) moving at ``speed``
+    needs before dashing toward a target ``distance`` m away at ``target_angle``. A target
+    within ``dist_thr`` needs no turn; otherwise the body must come within max(15 deg,
+    asin(dist_thr / distance)); with ``back_dash`` a target within 5 m and more than 90 deg
+    away is faced with the back. Each turn rotates at most 180 / (1 + 5 v), v decaying."""
+    angle = abs(normalize_deg(target_angle - body))
+    if back_dash and distance < BACK_DASH_DISTANCE and angle > 90.0:
+        angle = abs(angle - 180.0)
+    margin = 180.0
+    if dist_thr < distance:
+        margin = max(15.0, math.degrees(math.asin(dist_thr / distance)))
+    turns = 0
+    while angle > margin:
+        angle -= MAX_MOMENT / (1.0 + INERTIA_MOMENT * speed)
+        speed *= PLAYER_DECAY
+        turns += 1
+    return turns
+
+
+@kernel
 def turn_cycles(angle_error, speed):
     """Turns needed to remove ``angle_error`` degrees when the player moves at ``speed``.
 

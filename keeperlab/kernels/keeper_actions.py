@@ -129,7 +129,7 @@ def keeper_move(state, command):
     ball_d = math.hypot(state[BX] - state[k + PX], state[BY] - state[k + PY])
     tolerance = max(1.0, 0.1 * ball_d)
     if not go_to_point(state, k, FORMATION_GOALIE_HOME_X, FORMATION_GOALIE_HOME_Y, tolerance,
-                       normal_dash_power(state, k), GO_TO_DIR_THRESHOLD, False, command):
+                       normal_dash_power(state, k, True), GO_TO_DIR_THRESHOLD, False, command):
         turn_to_point(state, k, state[BX], state[BY], command)
 
 

@@ -25,7 +25,7 @@ from .perception import perceive
 from .referee import GOAL, IN_GAME, reset_field
 from .state import CYCLE, KEEPER
 from .tiles import active_tiles, joint_index
-from .trial import new_state, step_cycle
+from .trial import BEHAVIOUR_NOOP, in_agent_start, new_state, step_cycle
 
 # learner vector layout
 ALPHA, GAMMA, LAMBDA, EPSILON, TRACES, INTERVAL, CUTOFF, REPRESENTATION = range(8)
@@ -218,10 +218,15 @@ def sarsa_episode(state, rules, coder_low, coder_width, coder_offsets, coder_til
     clear_traces(traces[0], traces[1], traces[3])
     interval = int(learner[INTERVAL])
     reset_field(state, rules, placement_rng)
+    outcome = IN_GAME
+    # HFO's NOOP steps: the agent's first decision comes after the start cycles
+    while outcome == IN_GAME and in_agent_start(state, rules):
+        outcome = step_cycle(state, rules, BEHAVIOUR_NOOP, world_rng, commands, decisions)
+    if outcome != IN_GAME:
+        return outcome, int(state[CYCLE])
     keeper_observation(state, rules, obs)
     action, m = first_decision(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks,
                                radix, weights, learner, policy_rng, active)
-    outcome = IN_GAME
     while outcome == IN_GAME:
         outcome = play_decision(state, rules, action, interval, world_rng, commands, decisions)
         terminal = outcome != IN_GAME

@@ -26,7 +26,8 @@ RECOVERY = 9
 CAPACITY = 10
 FROZEN = 11  # cycles left frozen after a tackle
 CATCH_BAN = 12  # cycles left before the goalie may try another catch
-PLAYER_FIELDS = 13
+RECOVER_MODE = 13  # 1 while Strategy::get_normal_dash_power's recover mode is on
+PLAYER_FIELDS = 14
 
 ATTACKER = 6
 KEEPER = ATTACKER + PLAYER_FIELDS
@@ -41,18 +42,16 @@ PREV_BY = _REF + 4
 HOLDER = _REF + 5  # 0 nobody, 1 attacker, 2 keeper (last player within kickable distance)
 OUTCOME = _REF + 6  # last outcome code (keeperlab.kernels.referee)
 
-# attacker intention block (a queued Agent2D intention: dribble dashes or a multi-kick shot)
+# attacker intention block (a queued Agent2D intention: IntentionNormalDribble's turns and
+# dashes toward the dribble's target, or IntentionTurnTo after a turn-to-forward kick)
 _INT = _REF + 7
-INTENTION = _INT + 0  # 0 none, 1 dribble / self-pass run, 2 multi-kick shot
+INTENTION = _INT + 0  # 0 none, 1 dribble, 2 turn to a point
 INT_TURNS = _INT + 1  # queued turns
 INT_DASHES = _INT + 2  # queued full-power dashes
-INT_DIR = _INT + 3  # deg, direction of the run
-INT_KICKS = _INT + 4  # kicks left for a multi-kick shot
-INT_TX = _INT + 5  # shot target, m
-INT_TY = _INT + 6
-INT_SPEED = _INT + 7  # m/cycle, shot first speed
+INT_TX = _INT + 3  # dribble target / point to face, m
+INT_TY = _INT + 4
 
-STATE_SIZE = _INT + 8
+STATE_SIZE = _INT + 5
 
 NOBODY, HOLDER_ATTACKER, HOLDER_KEEPER = 0, 1, 2
-NO_INTENTION, INTENTION_RUN, INTENTION_SHOOT = 0, 1, 2
+NO_INTENTION, INTENTION_DRIBBLE, INTENTION_TURN = 0, 1, 2

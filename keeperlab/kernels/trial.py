@@ -19,6 +19,7 @@ from .keeper_actions import INTERCEPT, MOVE, keeper_action_command
 from .perception import perceive
 from .physics import advance, apply_command, recover_stamina, resolve_collisions
 from .referee import IN_GAME, analyse, reset_field
+from .skills import update_recover_mode
 from .state import ATTACKER, CYCLE, INTENTION, KEEPER, STATE_SIZE
 
 # keeper behaviours a cycle understands: the two HFO actions, standing still, and the
@@ -34,12 +35,20 @@ def new_state():
 
 
 @kernel
-def keeper_command(state, behaviour, command):
+def in_agent_start(state, rules):
+    """The first cycles of a trial, in which a keeper behind HFO's agent interface is still
+    taking HFO's NOOP steps (``TrialRules.agent_start_noops``)."""
+    return state[CYCLE] < rules[rp.AGENT_NOOPS]
+
+
+@kernel
+def keeper_command(state, rules, behaviour, command):
     """Body command of the keeper for a behaviour code; returns the Agent2D flowchart path
-    taken, or -1 for the other behaviours."""
+    taken, or -1 for the other behaviours. An HFO action (MOVE, INTERCEPT) sends nothing in
+    the agent's start cycles."""
     if behaviour == BEHAVIOUR_AGENT2D:
         return agent2d_goalie_command(state, command)
-    if behaviour == BEHAVIOUR_NOOP:
+    if behaviour == BEHAVIOUR_NOOP or in_agent_start(state, rules):
         command[0] = cmd.NONE
     else:
         keeper_action_command(state, behaviour, command)
@@ -57,9 +66,9 @@ def decide(state, rules, behaviour, commands):
         attacker_command(seen, commands[0])
         state[INTENTION:] = seen[INTENTION:]
         perceive(state, KEEPER, seen)
-        return keeper_command(seen, behaviour, commands[1])
+        return keeper_command(seen, rules, behaviour, commands[1])
     attacker_command(state, commands[0])
-    return keeper_command(state, behaviour, commands[1])
+    return keeper_command(state, rules, behaviour, commands[1])
 
 
 @kernel
@@ -71,6 +80,8 @@ def step_cycle(state, rules, behaviour, world_rng, commands, decisions):
     Agent2D flowchart paths taken.
     """
     noise = rules[rp.NOISE]
+    update_recover_mode(state, ATTACKER)
+    update_recover_mode(state, KEEPER)
     path = decide(state, rules, behaviour, commands)
     if path >= 0:
         decisions[path] += 1
