@@ -19,6 +19,7 @@ from .kernels.observation import N_VARIABLES
 from .kernels.perception import perceive
 from .kernels.referee import IN_GAME, reset_field
 from .kernels.sarsa import keeper_observation, reward
+from .kernels.world_model import believed_state
 from .outcomes import Outcome
 from .rules import TrialRules
 
@@ -127,9 +128,12 @@ class GoalkeeperEnv(gymnasium.Env):
     def _observe(self):
         if self.observation == "hfo":
             state = self._state
-            if self.rules.vision:
+            if self.rules.perception == "quantised":
                 state = np.empty_like(self._state)
                 perceive(self._state, S.KEEPER, state)
+            elif self.rules.perception == "world":
+                state = np.empty_like(self._state)
+                believed_state(self._state, state)
             return hfo_defense_features(state)
         keeper_observation(self._state, self._rules, self._buffer)
         return self._buffer.astype(np.float32)

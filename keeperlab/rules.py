@@ -11,6 +11,9 @@ import numpy as np
 from .checks import check_int
 from .kernels import params as rp
 
+PERCEPTIONS = {"full": rp.PERCEPTION_FULL, "quantised": rp.PERCEPTION_QUANTISED,
+               "world": rp.PERCEPTION_WORLD}
+
 
 @dataclass(frozen=True)
 class TrialRules:
@@ -28,9 +31,11 @@ class TrialRules:
         noise: rcssserver's actuator and movement noise; False is HFO ``--deterministic``.
         carry_body_angle: players keep their body angle across trials as the server's
             ``place()`` does (True); False resets them to their connection angles each trial.
-        vision: agents decide on rcssserver's quantised vision of the ball and the other
-            player (:mod:`keeperlab.kernels.perception`) instead of the full state (False,
-            the default; HFO's players see through noisy vision, a simplification).
+        perception: what the agents decide on. "world" (the default): the keeper on its
+            world model (:mod:`keeperlab.kernels.world_model`: rcssserver's see timing,
+            view cone and neck, quantised sightings, prediction in between), the attacker on
+            the true state; "quantised": both see the ball and the other player every cycle,
+            quantised (:mod:`keeperlab.kernels.perception`); "full": both on the true state.
         agent_start_noops: cycles at the start of a trial in which a keeper played through
             HFO's agent interface (MOVE, INTERCEPT, random, Sarsa; not the Agent2D goalie)
             sends no command: ``HFOEnvironment::step`` takes three NOOP steps after every
@@ -48,7 +53,7 @@ class TrialRules:
     trial_time: int = 1000
     noise: bool = True
     carry_body_angle: bool = True
-    vision: bool = False
+    perception: str = "world"
     agent_start_noops: int = 2
 
     def __post_init__(self):
@@ -69,7 +74,10 @@ class TrialRules:
         for name, low in (("offense_on_ball", 0), ("untouched_time", 1), ("trial_time", 1),
                           ("agent_start_noops", 0)):
             check_int(name, getattr(self, name), low)
-        for name in ("noise", "carry_body_angle", "vision"):
+        if self.perception not in PERCEPTIONS:
+            raise ValueError(f"perception must be one of {sorted(PERCEPTIONS)}, "
+                             f"got {self.perception!r}")
+        for name in ("noise", "carry_body_angle"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
 
@@ -85,7 +93,7 @@ class TrialRules:
         values[rp.TRIAL_TIME] = self.trial_time
         values[rp.NOISE] = 1.0 if self.noise else 0.0
         values[rp.CARRY_BODY_ANGLE] = 1.0 if self.carry_body_angle else 0.0
-        values[rp.VISION] = 1.0 if self.vision else 0.0
+        values[rp.PERCEPTION] = PERCEPTIONS[self.perception]
         values[rp.AGENT_NOOPS] = self.agent_start_noops
         return values
 

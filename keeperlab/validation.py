@@ -331,9 +331,12 @@ def one_step(trace):
     for name, ix, iv, ia, rand, cap in objects:
         speed = np.hypot(commanded[:, iv] + commanded[:, ia],
                          commanded[:, iv + 1] + commanded[:, ia + 1])
-        bound = rand * np.minimum(speed, cap)
         if name == "ball":
-            bound = bound + kick_noise_bound(now)
+            # the kick's noise is part of the velocity the movement noise scales with
+            kicked = kick_noise_bound(now)
+            bound = rand * np.minimum(speed + kicked, cap) + kicked
+        else:
+            bound = rand * np.minimum(speed, cap)
         residual = np.hypot(after[f"{name}_x"] - predicted[:, ix],
                             after[f"{name}_y"] - predicted[:, ix + 1]).to_numpy()
         out[f"{name}_residual"] = residual

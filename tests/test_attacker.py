@@ -1,22 +1,30 @@
-"""The Agent2D attacker: shooting, dribbling, and what shots do against a passive keeper."""
+"""The Agent2D attacker: shooting, the chain search over dribbles, the dribble intention,
+holding the ball, and what shots do against a passive keeper."""
 
 import math
 
 import numpy as np
+import pytest
 from builders import make_state
 
 from keeperlab import Outcome, TrialRules, simulate
 from keeperlab.kernels import attacker as att
 from keeperlab.kernels import commands as cmd
+from keeperlab.kernels import kick_table as kt
 from keeperlab.kernels import state as S
 
 A = S.ATTACKER
 
 
-def command_for(state):
+def decide(state):
     command = np.zeros(3)
-    att.attacker_command(state, command)
-    return command
+    decision = att.attacker_command(state, command)
+    return decision, command
+
+
+def search(state, queued=False, qx=0.0, qy=0.0):
+    out = np.empty((att.MAX_CANDIDATES, 9))
+    return att.chain_search(state, A, queued, qx, qy, out), out
 
 
 def test_shoots_at_an_empty_ish_goal_from_15_m():
@@ -25,41 +33,104 @@ def test_shoots_at_an_empty_ish_goal_from_15_m():
     assert score > att.NOT_FOUND
     assert tx == 52.5 and abs(ty) < 7.01 and speed >= 1.5
     assert ty > 0.0  # away from the keeper standing at the left post
-    command = command_for(state)
+    decision, command = decide(state)
+    assert decision == att.DECISION_SHOOT
     assert command[0] == cmd.KICK and command[1] > 50.0
 
 
-def test_no_shot_beyond_30_m_dribbles_instead():
+def test_no_shot_beyond_30_m_dribbles_with_an_intention():
     state = make_state(ball=(5.6, 0.0), attacker=(5.0, 0.0, 0.0))
-    command = command_for(state)
+    decision, command = decide(state)
+    assert decision in (att.DECISION_SHORT_DRIBBLE, att.DECISION_SELF_PASS)
     assert command[0] == cmd.KICK
-    assert state[S.INTENTION] == S.INTENTION_RUN
-    assert state[S.INT_DASHES] >= 2
+    assert state[S.INTENTION] == S.INTENTION_DRIBBLE
+    assert state[S.INT_DASHES] >= 2 and state[S.INT_TX] > 5.0
 
 
-def test_dribble_goes_forward_when_unopposed():
+def test_the_chain_takes_the_forward_self_pass_when_unopposed():
     state = make_state(ball=(10.6, 0.0), attacker=(10.0, 0.0, 0.0))
-    value, vx, vy, angle, turns, dashes, _ = att.best_dribble(state, A)
-    assert value > att.NOT_FOUND
-    assert abs(angle) < 45.0 and vx > 0.0
+    row, out = search(state)
+    assert row >= 0
+    assert out[row, att.C_KIND] == att.DECISION_SELF_PASS
+    assert out[row, att.C_TX] > 20.0 and abs(out[row, att.C_TY]) < 3.0
 
 
-def test_dribble_avoids_a_keeper_in_the_way():
+def test_the_generators_reject_what_the_keeper_reaches_first():
     state = make_state(ball=(30.6, 0.0), attacker=(30.0, 0.0, 0.0), keeper=(33.0, 0.0, 180.0))
-    value, vx, vy, angle, turns, dashes, _ = att.best_dribble(state, A)
-    if value > att.NOT_FOUND:
-        assert not (abs(angle) < 10.0 and dashes >= 3)
+    assert att.short_dribble_goalie_first(state, A, 33.5, 0.0, 5)
+    assert att.self_pass_goalie_first(state, A, 34.0, 0.0, 6)
+    assert not att.short_dribble_goalie_first(state, A, 31.5, -3.0, 3)
+    row, out = search(state)
+    assert row >= 0  # something safe remains: it does not run at the keeper
+    assert abs(out[row, att.C_TY]) > 1.0 or out[row, att.C_TX] < 32.0
 
 
-def test_holds_the_ball_when_the_keeper_is_on_it():
-    state = make_state(ball=(30.6, 0.0), attacker=(30.0, 0.0, 0.0), keeper=(31.5, 0.0, 180.0))
-    command = command_for(state)
-    assert command[0] == cmd.KICK
+def test_a_candidate_must_beat_the_current_state():
+    # facing its own goal deep in the corner, with the keeper in front: nothing beats
+    # standing where it is, so the chain keeps the ball (hold)
+    state = make_state(ball=(10.6, 0.0), attacker=(10.0, 0.0, 0.0), keeper=(11.5, 0.0, 180.0))
+    row, _ = search(state)
+    assert row == -1
+    decision, command = decide(state)
+    assert decision == att.DECISION_HOLD and command[0] == cmd.KICK
+    # the hold keeps the ball kickable next cycle, away from the keeper's side
+    ball = state.copy()
+    from keeperlab.kernels.physics import advance, apply_command
+    apply_command(ball, A, command, np.random.default_rng(0), 0.0)
+    advance(ball, np.random.default_rng(0), 0.0)
+    assert math.hypot(ball[S.BX] - ball[A + S.PX], ball[S.BY] - ball[A + S.PY]) < 1.085
+    assert ball[S.BX] < 11.5 - 1.0
+
+
+def test_a_dribble_ending_where_it_can_shoot_beats_the_current_state():
+    # within shooting distance the current state already scores the shot bonus, but a
+    # dribble after which it can shoot is the chain [dribble, shoot]: it wins outright
+    state = make_state(ball=(36.6, 6.0), attacker=(36.0, 6.0, 0.0), keeper=(51.0, 0.0, 180.0))
+    row, out = search(state)
+    assert row >= 0
+    assert att.can_shoot_from(state, out[row, att.C_TX], out[row, att.C_TY])
+
+
+def test_the_queued_dribble_wins_ties_and_goes_on():
+    state = make_state(ball=(10.6, 0.0), attacker=(10.0, 0.0, 0.0))
+    row, out = search(state)
+    target = out[row, att.C_TX], out[row, att.C_TY]
+    queued, _ = search(state, True, *target)
+    assert queued == -2  # the same target, evaluated first: kept on the tie
+
+
+def test_the_dribble_intention_is_cancelled_when_the_goalie_closes_in():
+    free = make_state(ball=(20.6, 0.0), attacker=(20.0, 0.0, 0.0), keeper=(40.0, 0.0, 180.0))
+    near = make_state(ball=(20.6, 0.0), attacker=(20.0, 0.0, 0.0), keeper=(21.7, 0.3, 180.0))
+    assert not att.goalie_threatens_dribble(free)
+    assert att.goalie_threatens_dribble(near)
+
+
+def test_the_dribble_run_dashes_and_stops_when_it_would_lose_the_ball():
+    state = make_state(ball=(22.0, 0.0), ball_vel=(0.5, 0.0), attacker=(20.0, 0.0, 0.0))
+    state[S.INTENTION] = S.INTENTION_DRIBBLE
+    state[S.INT_TX], state[S.INT_TY] = 26.0, 0.0
+    state[S.INT_DASHES] = 4
+    decision, command = decide(state)
+    assert decision == att.DECISION_RUN and command[0] == cmd.DASH and command[1] > 0.0
+    assert state[S.INT_DASHES] == 3
+    sideways = make_state(ball=(20.3, 1.6), attacker=(20.0, 0.0, 0.0))
+    sideways[S.INTENTION] = S.INTENTION_DRIBBLE
+    sideways[S.INT_TX], sideways[S.INT_TY] = 26.0, 0.0
+    sideways[S.INT_DASHES] = 4
+    assert not att.dribble_step(sideways, A, np.zeros(3))  # the ball 1.6 m to the side
+
+
+def test_facing_away_with_nobody_near_turns_toward_the_attack():
+    state = make_state(ball=(10.6, 0.0), attacker=(10.0, 0.0, 180.0), keeper=(30.0, 0.0, 180.0))
+    decision, command = decide(state)
+    assert decision == att.DECISION_TURN and command[0] == cmd.TURN
 
 
 def test_chases_the_ball_without_it():
     state = make_state(ball=(10.0, 0.0), attacker=(0.0, 0.0, 0.0))
-    command = command_for(state)
+    decision, command = decide(state)
+    assert decision == att.DECISION_INTERCEPT
     assert command[0] == cmd.DASH and command[1] > 0.0
 
 
@@ -69,6 +140,16 @@ def test_can_shoot_from_needs_an_open_angle():
     assert att.can_shoot_from(open_goal, 40.0, 0.0)
     assert not att.can_shoot_from(blocked, 42.0, 0.0)
     assert not att.can_shoot_from(open_goal, 30.0, 0.0)  # beyond 17 m
+
+
+def test_the_shoot_generators_goalie_model():
+    state = make_state(ball=(38.2, 0.0), attacker=(37.5, 0.0, 0.0), keeper=(50.5, 0.0, 180.0))
+    assert att.maybe_goalie_catch(state, A, 0.0, 2.0, 14.3) == 2  # straight at it
+    behind = make_state(ball=(38.2, 0.0), attacker=(37.5, 0.0, 0.0), keeper=(30.0, 0.0, 0.0))
+    assert att.goalie_ignored_by_shot(behind, A, 0.0)
+    assert att.maybe_goalie_catch(behind, A, 0.0, 2.0, 14.3) == 0
+    wide = make_state(ball=(38.2, 0.0), attacker=(37.5, 0.0, 0.0), keeper=(50.5, -6.5, 90.0))
+    assert att.maybe_goalie_catch(wide, A, 15.0, 3.0, 14.8) == 0  # far post, full speed
 
 
 def test_standing_keeper_concedes_most_shots_from_inside_20_m():
@@ -87,7 +168,24 @@ def test_shot_speed_search_is_bounded():
 
 def test_max_speed_along_geometry():
     # at rest: the accel itself; moving along: accel + speed; perpendicular: Pythagoras
-    assert att.max_speed_along(0.0, 0.0, 2.0, 1.0, 0.0) == 2.0
-    assert att.max_speed_along(0.5, 0.0, 2.0, 1.0, 0.0) == 2.5
-    assert math.isclose(att.max_speed_along(0.0, 1.0, 2.0, 1.0, 0.0), math.sqrt(3.0))
-    assert att.max_speed_along(0.0, 3.0, 2.0, 1.0, 0.0) == 0.0
+    assert kt.max_speed_along(0.0, 0.0, 2.0, 1.0, 0.0) == 2.0
+    assert kt.max_speed_along(0.5, 0.0, 2.0, 1.0, 0.0) == 2.5
+    assert math.isclose(kt.max_speed_along(0.0, 1.0, 2.0, 1.0, 0.0), math.sqrt(3.0))
+    assert kt.max_speed_along(0.0, 3.0, 2.0, 1.0, 0.0) == 0.0
+
+
+def test_the_kick_table_takes_one_kick_when_it_is_enough():
+    # the ball touching the player in front: one kick gives 99.5 % of 2.7, within the
+    # threshold, which beats any sequence of more kicks
+    state = make_state(ball=(0.4, 0.0), attacker=(0.0, 0.0, 0.0), keeper=(40.0, 0.0, 180.0))
+    _, speed, n, vx, vy = kt.plan_kicks(state, A, 0.0, 2.7, 2.7 * 0.99, 3)
+    assert n == 1 and 2.7 * 0.99 <= speed < 2.7
+
+
+def test_the_kick_table_brings_a_ball_from_behind_round_first():
+    # behind the player one kick gives far less: the table moves the ball in front first
+    state = make_state(ball=(-0.9, 0.5), attacker=(0.0, 0.0, 0.0), keeper=(40.0, 0.0, 180.0))
+    one = kt.plan_kicks(state, A, 0.0, 2.7, 2.7 * 0.99, 1)[1]
+    _, speed, n, vx, vy = kt.plan_kicks(state, A, 0.0, 2.7, 2.7 * 0.99, 3)
+    assert one < 2.0 and n >= 2 and speed == pytest.approx(2.7)
+    assert math.hypot(vx - state[S.BVX], vy - state[S.BVY]) <= att.kick_accel_max(state, A) + 1e-9

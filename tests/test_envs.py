@@ -64,7 +64,8 @@ def test_decision_interval_plays_several_cycles():
     env = GoalkeeperEnv(decision_interval=5)
     env.reset(seed=2)
     _, _, terminated, _, info = env.step(0)
-    assert terminated or info["cycle"] == 5
+    # the first decision comes after HFO's NOOP steps at the trial's start
+    assert terminated or info["cycle"] == env.rules.agent_start_noops + 5
 
 
 @pytest.mark.parametrize("kwargs,word", [

@@ -1,8 +1,9 @@
-"""rcssserver's quantised vision (TrialRules.vision)."""
+"""rcssserver's quantised vision (TrialRules(perception="quantised"))."""
 
 import math
 
 import numpy as np
+import pytest
 from builders import make_state
 from hypothesis import given
 from hypothesis import strategies as st
@@ -39,9 +40,15 @@ def test_perceive_moves_only_what_the_viewer_sees():
     assert seen[S.ATTACKER + S.PX] == state[S.ATTACKER + S.PX]
 
 
-def test_vision_changes_play_but_stays_reproducible():
-    full = simulate("agent2d", episodes=40, seed=2)
-    seen = simulate("agent2d", episodes=40, seed=2, rules=TrialRules(vision=True))
-    again = simulate("agent2d", episodes=40, seed=2, rules=TrialRules(vision=True))
+@pytest.mark.parametrize("perception", ["quantised", "world"])
+def test_perception_changes_play_but_stays_reproducible(perception):
+    full = simulate("agent2d", episodes=40, seed=2, rules=TrialRules(perception="full"))
+    seen = simulate("agent2d", episodes=40, seed=2, rules=TrialRules(perception=perception))
+    again = simulate("agent2d", episodes=40, seed=2, rules=TrialRules(perception=perception))
     assert not np.array_equal(full.cycles, seen.cycles)
     np.testing.assert_array_equal(seen.cycles, again.cycles)
+
+
+def test_unknown_perception_is_refused():
+    with pytest.raises(ValueError, match="perception must be one of"):
+        TrialRules(perception="psychic")

@@ -10,6 +10,7 @@ import pytest
 
 from keeperlab.envs import hfo_defense_features
 from keeperlab.kernels import observation as ko
+from keeperlab.kernels import sarsa as ks
 from keeperlab.kernels import state as S
 from keeperlab.outcomes import Outcome
 from keeperlab.reference import agent, logs, series
@@ -94,7 +95,8 @@ def test_the_agent_sees_keeperlabs_six_variables_in_hfos_features():
 
 
 def _online_run(seed, episodes):
-    """keeperlab's learner driven cycle by cycle through Trial, as on the real server."""
+    """keeperlab's learner driven cycle by cycle through Trial, as on the real server: its
+    first decision after HFO's NOOP steps, each on what the keeper perceives."""
     keeper = SarsaKeeper()
     trial = Trial(seed=seed)
     learner = OnlineSarsa(keeper, learn=True, rng=trial._policy)
@@ -103,7 +105,9 @@ def _online_run(seed, episodes):
     for e in range(episodes):
         if e:
             trial.reset()
-        ko.observe(trial._state, obs)
+        while trial.cycle < trial.rules.agent_start_noops:  # HFO's NOOP steps
+            trial.step(KeeperAction.NOOP)
+        ks.keeper_observation(trial._state, trial._rules, obs)
         action = learner.start(obs)
         while True:
             outcome = trial.step(KeeperAction(action))
@@ -111,7 +115,7 @@ def _online_run(seed, episodes):
                 learner.step(-1.0 if outcome is Outcome.GOAL else 1.0, None)
                 outcomes.append(int(outcome))
                 break
-            ko.observe(trial._state, obs)
+            ks.keeper_observation(trial._state, trial._rules, obs)
             action = learner.step(0.0, obs)
     return keeper, outcomes
 

@@ -37,7 +37,6 @@ from ..constants import (
     DASH_POWER_RATE,
     GOAL_HALF_WIDTH,
     INERTIA_MOMENT,
-    INTERCEPT_MAX_CYCLES,
     KICK_RAND,
     KICKABLE_AREA,
     KICKABLE_MARGIN,
@@ -64,16 +63,15 @@ from .intercept import (
     cycles_to_reach_distance,
     player_travel_factor,
     predict_player_turn_cycle,
-    reach_cycles,
 )
 from .jit import kernel
-from .keeper_actions import goalie_control_radius, keeper_self_min
+from .keeper_actions import goalie_control_radius, keeper_reach_for_opponent
 from .kick_table import max_speed_along, plan_kicks
 from .physics import kick_power_rate, kick_rate_at
+from .self_intercept import intercept_command, self_reach_cycle
 from .skills import (
     GO_TO_DIR_THRESHOLD,
     go_to_point,
-    intercept_at,
     normal_dash_power,
     safety_dash_power,
     set_command,
@@ -317,26 +315,62 @@ def shoot_targets_y(state, i):
 
 
 @kernel
+def _goalie_rate(delta, sigma):
+    return 1.0 - math.exp(-delta * delta / (2.0 * sigma * sigma))
+
+
+@kernel
+def _y_rate(length, ty):
+    if length <= 8.0:
+        return 1.0
+    excess = max(0.0, abs(ty) - 4.0)
+    return math.exp(-excess * excess / (2.0 * 5.51 * 5.51))
+
+
+@kernel
 def best_shot(state, p):
-    """The best shoot course: (score, target x, target y, first speed, one-kick max speed).
-    score is ``NOT_FOUND`` when every course is reached by the goalie."""
-    best = NOT_FOUND
-    best_tx = 0.0
-    best_ty = 0.0
-    best_speed = 0.0
-    best_one = 0.0
+    """The best shoot course (``ShootGenerator`` + ``evaluateCourses``): (score, target x,
+    target y, first speed, one-kick max speed); score is ``NOT_FOUND`` when the goalie
+    catches every course. Per target the speed rises from max((distance + 5) x 0.06, the
+    one-kick maximum, 1.5) in steps of 0.3 until a course the goalie never reaches; a course
+    scores (1 + 50 for one kick + 100 for no field opponent + 100 when the goalie never
+    reaches it) x (1 - exp(-a^2 / 2 s^2)), a its angle off the goalie and s 1 deg when the
+    goalie never reaches it, else 10 deg, x the centre preference beyond 8 m; the first
+    course of the highest score wins. Targets are visited by their best possible score, and
+    a target that cannot beat the best so far is not searched: the result is the same."""
     k = KEEPER
     tx = PITCH_HALF_LENGTH
     if state[BX] > SHOOT_CLOSE_X and abs(state[BY]) < GOAL_HALF_WIDTH:
         tx = state[p + PX] + SHOOT_CLOSE_TARGET_DX
     goalie_dir = direction_deg(state[k + PX] - state[BX], state[k + PY] - state[BY])
+    bounds = np.empty(SHOOT_TARGETS)
     for i in range(SHOOT_TARGETS):
+        ty = shoot_targets_y(state, i)
+        length = math.hypot(tx - state[BX], ty - state[BY])
+        angle = direction_deg(tx - state[BX], ty - state[BY])
+        delta = abs(normalize_deg(angle - goalie_dir))
+        one_kick = 50.0  # an upper bound: whether one kick suffices needs the speed search
+        bounds[i] = max((201.0 + one_kick) * _goalie_rate(delta, 1.0),
+                        (101.0 + one_kick) * _goalie_rate(delta, 10.0)) * _y_rate(length, ty)
+    order = np.argsort(-bounds, kind="mergesort")
+    best = NOT_FOUND
+    best_i = SHOOT_TARGETS
+    best_tx = 0.0
+    best_ty = 0.0
+    best_speed = 0.0
+    best_one = 0.0
+    for j in range(SHOOT_TARGETS):
+        i = order[j]
+        if bounds[i] < best:
+            break  # no later target can beat it (they are visited by their bound)
         ty = shoot_targets_y(state, i)
         length = math.hypot(tx - state[BX], ty - state[BY])
         angle = direction_deg(tx - state[BX], ty - state[BY])
         one = one_kick_max_speed(state, p, angle)
         speed = max((length + 5.0) * (1.0 - BALL_DECAY), one, SHOOT_MIN_SPEED)
         speed = min(speed, BALL_SPEED_MAX)
+        delta = abs(normalize_deg(angle - goalie_dir))
+        y_rate = _y_rate(length, ty)
         while True:
             reach = maybe_goalie_catch(state, p, angle, speed, length)
             if reach < 2:
@@ -346,14 +380,10 @@ def best_shot(state, p):
                     score += 50.0
                 if never:
                     score += 100.0
-                sigma = 1.0 if never else 10.0
-                delta = abs(normalize_deg(angle - goalie_dir))
-                score *= 1.0 - math.exp(-delta * delta / (2.0 * sigma * sigma))
-                if length > 8.0:
-                    excess = max(0.0, abs(ty) - 4.0)
-                    score *= math.exp(-excess * excess / (2.0 * 5.51 * 5.51))
-                if score > best:
+                score *= _goalie_rate(delta, 1.0 if never else 10.0) * y_rate
+                if score > best or (score == best and i < best_i):
                     best = score
+                    best_i = i
                     best_tx = tx
                     best_ty = ty
                     best_speed = speed
@@ -453,8 +483,10 @@ def short_dribble_goalie_first(state, p, tx, ty, step):
     gx, gy = state[k + PX], state[k + PY]
     if math.hypot(gx - state[p + PX], gy - state[p + PY]) > DRIBBLE_OPPONENT_RANGE:
         return False
-    ux, uy = unit_deg(direction_deg(tx - state[BX], ty - state[BY]))
-    if (gx - state[BX]) * ux + (gy - state[BY]) * uy < DRIBBLE_BEHIND:
+    kick_x = tx - state[BX]
+    kick_y = ty - state[BY]
+    if ((gx - state[BX]) * kick_x + (gy - state[BY]) * kick_y) < \
+            DRIBBLE_BEHIND * math.hypot(kick_x, kick_y):
         return False
     control = CATCHABLE_REACH if in_penalty_area(tx, ty) else KICKABLE_AREA
     f = player_travel_factor(step)
@@ -464,9 +496,6 @@ def short_dribble_goalie_first(state, p, tx, ty, step):
     if target_dist - control < 0.001:
         return True
     n_dash = cycles_to_reach_distance(target_dist - 0.5 * control - 0.2)
-    n_turn = predict_player_turn_cycle(state[k + BODY], math.hypot(state[k + PVX], state[k + PVY]),
-                                       target_dist, direction_deg(tx - ox, ty - oy), control, True)
-    n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
     bonus = 0
     if tx < 30.0:
         bonus += 1
@@ -474,6 +503,11 @@ def short_dribble_goalie_first(state, p, tx, ty, step):
         bonus += 1
     if state[k + FROZEN] > 0.0:
         bonus = -5
+    if n_dash - bonus > step:
+        return False  # turns only add cycles
+    n_turn = predict_player_turn_cycle(state[k + BODY], math.hypot(state[k + PVX], state[k + PVY]),
+                                       target_dist, direction_deg(tx - ox, ty - oy), control, True)
+    n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
     return n_step - bonus <= step
 
 
@@ -495,8 +529,10 @@ def self_pass_goalie_first(state, p, tx, ty, step):
     target_dist = math.hypot(tx - ox, ty - oy)
     if target_dist > PLAYER_REAL_SPEED_MAX * step + control:
         return False  # too far to matter (tested first: it needs no trigonometry)
-    ux, uy = unit_deg(direction_deg(tx - state[BX], ty - state[BY]))
-    rel_x = (gx - state[BX]) * ux + (gy - state[BY]) * uy
+    kick_x = tx - state[BX]
+    kick_y = ty - state[BY]
+    kick_d = math.hypot(kick_x, kick_y)
+    rel_x = ((gx - state[BX]) * kick_x + (gy - state[BY]) * kick_y) / max(kick_d, 1e-12)
     if rel_x < DRIBBLE_BEHIND:
         return False
     if target_dist - control < 0.001:
@@ -504,9 +540,6 @@ def self_pass_goalie_first(state, p, tx, ty, step):
     dash_dist = target_dist - control - 0.2
     dash_dist -= 0.01 * math.hypot(gx - state[p + PX], gy - state[p + PY])
     n_dash = cycles_to_reach_distance(dash_dist)
-    n_turn = predict_player_turn_cycle(state[k + BODY], math.hypot(state[k + PVX], state[k + PVY]),
-                                       target_dist, direction_deg(tx - ox, ty - oy), control, False)
-    n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
     bonus = 0
     if tx < 27.0:
         bonus += 1
@@ -516,6 +549,11 @@ def self_pass_goalie_first(state, p, tx, ty, step):
         bonus += 1
     else:
         bonus = 0
+    if n_dash - bonus > step:
+        return False  # turns only add cycles
+    n_turn = predict_player_turn_cycle(state[k + BODY], math.hypot(state[k + PVX], state[k + PVY]),
+                                       target_dist, direction_deg(tx - ox, ty - oy), control, False)
+    n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
     return n_step - bonus <= step
 
 
@@ -715,8 +753,6 @@ def chain_search(state, p, queued, qx, qy, out):
     cache = np.empty((SELF_PASS_MAX_DASH + SELF_PASS_MAX_TURNS + 1, 2))
     n_short = short_dribbles(state, p, cache, out, 0)
     n = self_passes(state, p, cache, out, n_short)
-    order = np.concatenate((_sorted_by_goal_distance(out, 0, n_short),
-                            _sorted_by_goal_distance(out, n_short, n)))
     best = state_value(state, state[p + PX], state[p + PY])
     chosen = -1
     evaluated = 1
@@ -726,25 +762,46 @@ def chain_search(state, p, queued, qx, qy, out):
         evaluated += 1
         if queued_value > best:
             best, chosen = queued_value, -2
-    for k in range(n):
-        if evaluated >= CHAIN_MAX_EVALUATIONS:
-            return chosen
-        row = order[k]
-        evaluated += 1
-        if out[row, C_VALUE] > best:
-            best, chosen = out[row, C_VALUE], row
+    if evaluated + n > CHAIN_MAX_EVALUATIONS:
+        # the limit cuts the candidates: only the first ones in the generators' order count
+        order = np.concatenate((_sorted_by_goal_distance(out, 0, n_short),
+                                _sorted_by_goal_distance(out, n_short, n)))
+        for k in range(CHAIN_MAX_EVALUATIONS - evaluated):
+            row = order[k]
+            if out[row, C_VALUE] > best:
+                best, chosen = out[row, C_VALUE], row
+        return chosen
+    # every candidate is evaluated, so the order only breaks ties: the earlier wins
+    for row in range(n):
+        value = out[row, C_VALUE]
+        if value > best or (value == best and chosen >= 0 and _earlier(out, row, chosen, n_short)):
+            best, chosen = value, row
     # depth 2: the chains pop best first; the first whose end state allows a shot wins
     top = NOT_FOUND
     winner = -3
     if queued and can_shoot_from(state, qx, qy):
         top, winner = queued_value, -2
-    for k in range(n):
-        row = order[k]
-        if out[row, C_VALUE] > top and can_shoot_from(state, out[row, C_TX], out[row, C_TY]):
-            top, winner = out[row, C_VALUE], row
+    shootable = SHOOT_CHANCE_BONUS + SELF_HOLDER_BONUS
+    for row in range(n):
+        value = out[row, C_VALUE]
+        if value >= shootable and (value > top or (value == top and winner >= 0
+                                                   and _earlier(out, row, winner, n_short))):
+            top, winner = value, row
     if winner != -3 and SHOOT_CHAIN_VALUE > best:
         return winner
     return chosen
+
+
+@kernel
+def _earlier(out, a, b, n_short):
+    """Whether candidate row ``a`` comes before ``b`` in the generators' order (short
+    dribbles first, each generator's by the target's distance to the goal, then by row)."""
+    ga, gb = a >= n_short, b >= n_short
+    if ga != gb:
+        return not ga
+    if out[a, C_GOAL] != out[b, C_GOAL]:
+        return out[a, C_GOAL] < out[b, C_GOAL]
+    return a < b
 
 
 # --- holding the ball (librcsc Body_HoldBall2008) -------------------------------------------
@@ -1040,7 +1097,7 @@ def attacker_command(state, command):
     if kickable and do_shoot(state, p, command):
         state[INTENTION] = NO_INTENTION
         return DECISION_SHOOT
-    out = np.empty((MAX_CANDIDATES, 9))
+    out = np.empty((MAX_CANDIDATES if kickable else 1, 9))
     if state[INTENTION] == INTENTION_TURN:
         state[INTENTION] = NO_INTENTION
         if kickable:
@@ -1065,9 +1122,10 @@ def attacker_command(state, command):
         state[INTENTION] = NO_INTENTION
     if kickable:
         return execute_chain(state, p, chain_search(state, p, False, 0.0, 0.0, out), out, command)
-    self_min = reach_cycles(state, p, KICKABLE_AREA, INTERCEPT_MAX_CYCLES)
-    if self_min <= 3 or self_min < keeper_self_min(state) + 3:
-        intercept_at(state, p, KICKABLE_AREA, self_min, command)
+    self_min = self_reach_cycle(state, p, False, -PITCH_HALF_LENGTH)
+    opp_min = keeper_reach_for_opponent(state)
+    if self_min <= 3 or self_min < opp_min + 3:
+        intercept_command(state, p, False, -PITCH_HALF_LENGTH, opp_min, command)
         return DECISION_INTERCEPT
     tx, ty = ball_rest_position(state)
     if not go_to_point(state, p, tx, ty, KICKABLE_AREA, normal_dash_power(state, p, False),

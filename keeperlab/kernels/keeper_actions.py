@@ -24,10 +24,10 @@ from . import commands as cmd
 from .intercept import reach_cycles
 from .jit import kernel
 from .physics import tackle_success_probability
+from .self_intercept import intercept_command, self_reach_cycle
 from .skills import (
     GO_TO_DIR_THRESHOLD,
     go_to_point,
-    intercept_at,
     normal_dash_power,
     set_command,
     turn_to_point,
@@ -70,6 +70,13 @@ def attacker_can_kick(state):
 
 @kernel
 def keeper_self_min(state):
+    """The keeper's own reach cycle (``SelfInterceptV13``, :mod:`.self_intercept`)."""
+    return self_reach_cycle(state, KEEPER, True, PITCH_HALF_LENGTH)
+
+
+@kernel
+def keeper_reach_for_opponent(state):
+    """The keeper's reach cycle as an opponent estimates it (``PlayerIntercept``)."""
     return reach_cycles(state, KEEPER, keeper_control_radius(state), INTERCEPT_MAX_CYCLES)
 
 
@@ -113,7 +120,7 @@ def keeper_intercept_at(state, self_min, command):
                 return
             turn_to_point(state, k, state[BX], state[BY], command)
             return
-    intercept_at(state, k, keeper_control_radius(state), self_min, command)
+    intercept_command(state, k, True, PITCH_HALF_LENGTH, attacker_reach(state), command)
 
 
 @kernel

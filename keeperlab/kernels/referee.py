@@ -50,6 +50,7 @@ from .state import (
     TURNOVER,
     UNTOUCHED,
 )
+from .world_model import reset_beliefs
 
 IN_GAME, GOAL, CAPTURED_BY_DEFENSE, OUT_OF_BOUNDS, OUT_OF_TIME = 0, 1, 2, 3, 4
 OUTCOME_NAMES = ("IN_GAME", "GOAL", "CAPTURED_BY_DEFENSE", "OUT_OF_BOUNDS", "OUT_OF_TIME")
@@ -106,6 +107,7 @@ def reset_field(state, rules, rng):
     state[HOLDER] = NOBODY
     state[OUTCOME] = IN_GAME
     state[INTENTION] = NO_INTENTION
+    reset_beliefs(state)
 
 
 @kernel

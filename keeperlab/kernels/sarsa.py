@@ -20,12 +20,13 @@ import numpy as np
 from .goalie import N_PATHS
 from .jit import kernel
 from .observation import N_VARIABLES, observe
-from .params import VISION
+from .params import PERCEPTION, PERCEPTION_FULL, PERCEPTION_QUANTISED
 from .perception import perceive
 from .referee import GOAL, IN_GAME, reset_field
 from .state import CYCLE, KEEPER
 from .tiles import active_tiles, joint_index
 from .trial import BEHAVIOUR_NOOP, in_agent_start, new_state, step_cycle
+from .world_model import believed_state
 
 # learner vector layout
 ALPHA, GAMMA, LAMBDA, EPSILON, TRACES, INTERVAL, CUTOFF, REPRESENTATION = range(8)
@@ -53,13 +54,18 @@ def features(obs, low, width, offsets, tiles, ranks, radix, representation, out)
 
 @kernel
 def keeper_observation(state, rules, obs):
-    """The six state variables as the keeper perceives them (see ``TrialRules.vision``)."""
-    if rules[VISION] > 0.0:
-        seen = np.empty_like(state)
-        perceive(state, KEEPER, seen)
-        observe(seen, obs)
-    else:
+    """The six state variables as the keeper perceives them (``TrialRules.perception``):
+    its world model's beliefs, what it sees quantised, or the true state."""
+    mode = rules[PERCEPTION]
+    if mode == PERCEPTION_FULL:
         observe(state, obs)
+        return
+    seen = np.empty_like(state)
+    if mode == PERCEPTION_QUANTISED:
+        perceive(state, KEEPER, seen)
+    else:
+        believed_state(state, seen)
+    observe(seen, obs)
 
 
 @kernel

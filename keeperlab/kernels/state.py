@@ -51,7 +51,24 @@ INT_DASHES = _INT + 2  # queued full-power dashes
 INT_TX = _INT + 3  # dribble target / point to face, m
 INT_TY = _INT + 4
 
-STATE_SIZE = _INT + 5
+N_INTENTION = 5
+
+# the keeper's world model (keeperlab.kernels.world_model): its belief of the ball and the
+# attacker, and its perception's own state
+_WM = _INT + N_INTENTION
+WM_BX = _WM + 0  # m, believed ball
+WM_BY = _WM + 1
+WM_BVX = _WM + 2  # m/cycle
+WM_BVY = _WM + 3
+WM_AX = _WM + 4  # m, believed attacker
+WM_AY = _WM + 5
+WM_AVX = _WM + 6
+WM_AVY = _WM + 7
+WM_BALL_SEEN = _WM + 8  # 1 when the ball was seen last cycle
+WM_LOOKING = _WM + 9  # 1 when the neck points at the ball this cycle
+WM_VIEW = _WM + 10  # view width code (NARROW, NORMAL, WIDE)
+
+STATE_SIZE = _WM + 11
 
 NOBODY, HOLDER_ATTACKER, HOLDER_KEEPER = 0, 1, 2
 NO_INTENTION, INTENTION_DRIBBLE, INTENTION_TURN = 0, 1, 2

@@ -20,7 +20,8 @@ from .perception import perceive
 from .physics import advance, apply_command, recover_stamina, resolve_collisions
 from .referee import IN_GAME, analyse, reset_field
 from .skills import update_recover_mode
-from .state import ATTACKER, CYCLE, INTENTION, KEEPER, STATE_SIZE
+from .state import ATTACKER, CYCLE, INTENTION, KEEPER, N_INTENTION, STATE_SIZE
+from .world_model import believed_state, update_beliefs
 
 # keeper behaviours a cycle understands: the two HFO actions, standing still, and the
 # Agent2D goalkeeper
@@ -57,18 +58,25 @@ def keeper_command(state, rules, behaviour, command):
 
 @kernel
 def decide(state, rules, behaviour, commands):
-    """Both agents' body commands for this cycle, each decided on what it perceives: the full
-    state, or with ``rules[VISION]`` rcssserver's quantised vision (the attacker's queued
-    intention is carried back into the true state). Returns the keeper's flowchart path."""
-    if rules[rp.VISION] > 0.0:
-        seen = np.empty_like(state)
+    """Both agents' body commands for this cycle, each decided on what it perceives
+    (``TrialRules.perception``): the keeper on its world model (the beliefs the cycle's
+    perception update left in the state) or, quantised, on what it sees this cycle; the
+    attacker on the true state or, quantised, on what it sees (its queued intention is
+    carried back into the true state). Returns the keeper's flowchart path."""
+    mode = rules[rp.PERCEPTION]
+    if mode == rp.PERCEPTION_FULL:
+        attacker_command(state, commands[0])
+        return keeper_command(state, rules, behaviour, commands[1])
+    seen = np.empty_like(state)
+    if mode == rp.PERCEPTION_QUANTISED:
         perceive(state, ATTACKER, seen)
         attacker_command(seen, commands[0])
-        state[INTENTION:] = seen[INTENTION:]
+        state[INTENTION:INTENTION + N_INTENTION] = seen[INTENTION:INTENTION + N_INTENTION]
         perceive(state, KEEPER, seen)
-        return keeper_command(seen, rules, behaviour, commands[1])
-    attacker_command(state, commands[0])
-    return keeper_command(state, rules, behaviour, commands[1])
+    else:
+        attacker_command(state, commands[0])
+        believed_state(state, seen)
+    return keeper_command(seen, rules, behaviour, commands[1])
 
 
 @kernel
@@ -82,6 +90,8 @@ def step_cycle(state, rules, behaviour, world_rng, commands, decisions):
     noise = rules[rp.NOISE]
     update_recover_mode(state, ATTACKER)
     update_recover_mode(state, KEEPER)
+    if rules[rp.PERCEPTION] == rp.PERCEPTION_WORLD:
+        update_beliefs(state, state[CYCLE], behaviour == BEHAVIOUR_AGENT2D, world_rng)
     path = decide(state, rules, behaviour, commands)
     if path >= 0:
         decisions[path] += 1

@@ -1,0 +1,445 @@
+"""How a player intercepts a moving ball: librcsc's ``SelfInterceptV13`` (the candidate ways
+to reach the ball, rcsc/player/self_intercept_v13.cpp) and ``Body_Intercept2009`` (which one
+to take, and the command it gives, rcsc/action/body_intercept2009.cpp); model §3.1, §4.5.
+
+Candidates are found cycle by cycle along the ball's path (no kicks, no noise) for up to
+``MAX_CYCLE`` cycles, each a row of ``out``: the cycle, the turns and dashes, the dash power
+(negative: a back dash), the ball's position then, and how far the player ends up from it.
+
+- **one cycle**: the ball comes within reach without a dash (control - 0.15 - 5 % of the
+  ball's speed), or with one dash in any of the eight 45-degree directions, forward or back,
+  at the smallest power in steps of 20 that brings it within control - 0.075;
+- **more cycles**: the turns needed to face the ball's position then (within max(12.5 deg,
+  asin(control - 0.25 / distance)), each turn at most 162 / (1 + 5 v) deg, the noise taken
+  off), then full-power dashes; a success ends within control - 0.15 of the ball (cycles
+  2-5, with control - 0.4 preferred) or control - 0.225 (later), or runs past it along the
+  dash line within reach. A back dash is tried when the ball is 100 deg or more off the
+  body, for a goalie after the opponent's kick up to 15 cycles and within 21 m of its goal,
+  for others up to 5 cycles;
+- if nothing is found, the ball's rest point.
+
+The control area is the kickable area, or for a goalie with the ball in its penalty area the
+catchable reach (the last kick is always the attacker's in 1v1). Dashes keep stamina above
+the recovery threshold (save recovery). Global frame; the goalie's own-frame rules are
+written with ``toward_goal``: the defended goal is at x = +52.5 for the keeper.
+"""
+
+import math
+
+import numpy as np
+
+from ..constants import (
+    BALL_DECAY,
+    CATCHABLE_REACH,
+    DASH_POWER_RATE,
+    INERTIA_MOMENT,
+    KICKABLE_AREA,
+    MAX_DASH_ACCEL,
+    MAX_MOMENT,
+    MAX_POWER,
+    PENALTY_AREA_HALF_WIDTH,
+    PENALTY_AREA_X,
+    PITCH_HALF_LENGTH,
+    PITCH_HALF_WIDTH,
+    PLAYER_DECAY,
+    PLAYER_RAND,
+    PLAYER_SPEED_MAX,
+    RECOVER_DEC_THR,
+    STAMINA_MAX,
+)
+from . import commands as cmd
+from .geometry import direction_deg, normalize_deg, unit_deg
+from .intercept import (
+    DASH_TABLE,
+    ball_rest_position,
+    ball_travel_factor,
+    cycles_to_reach_distance,
+    player_travel_factor,
+)
+from .jit import kernel
+from .physics import dash_direction_rate
+from .skills import go_to_point, set_command, turn_moment_for, turn_to_point
+from .state import BODY, BVX, BVY, BX, BY, EFFORT, PVX, PVY, PX, PY, STAMINA
+
+MAX_CYCLE = 30  # InterceptTable MAX_CYCLE
+CONTROL_BUFFER = 0.15  # m, control_area_buf
+SHORT_STEPS = 5  # MAX_SHORT_STEP
+MIN_TURN_THRESHOLD = 12.5  # deg, MIN_TURN_THR
+BACK_DASH_ANGLE = 100.0  # deg, BACK_DASH_THR_ANGLE
+GOALIE_BACK_DASH_CYCLES = 15
+GOALIE_BACK_DASH_GOAL_DISTANCE = 21.0  # m
+BACK_DASH_CYCLES = 5
+SEARCH_AFTER_FIRST = 10  # long steps stop 10 cycles after the first solution
+STAMINA_SAFETY = RECOVER_DEC_THR * STAMINA_MAX + 1.0  # 2401
+TURN_MOMENT = MAX_MOMENT * (1.0 - PLAYER_RAND)  # 162 deg, the noise taken off
+
+# candidate rows
+I_CYCLE, I_TURNS, I_DASHES, I_POWER, I_DIR, I_BX, I_BY, I_GAP, I_SX, I_SY, I_FINAL = range(11)
+N_FIELDS = 11
+MAX_CANDIDATES = 2 * MAX_CYCLE + 20
+
+
+@kernel
+def control_radius(x, y, goalie):
+    """The player's control radius for a ball at (x, y)."""
+    if goalie and x > PENALTY_AREA_X and abs(y) < PENALTY_AREA_HALF_WIDTH:
+        return CATCHABLE_REACH
+    return KICKABLE_AREA
+
+
+@kernel
+def _row(out, n, cycle, turns, dashes, power, direction, bx, by, gap, sx, sy, final=False):
+    out[n, I_FINAL] = 1.0 if final else 0.0
+    out[n, I_CYCLE] = cycle
+    out[n, I_TURNS] = turns
+    out[n, I_DASHES] = dashes
+    out[n, I_POWER] = power
+    out[n, I_DIR] = direction
+    out[n, I_BX] = bx
+    out[n, I_BY] = by
+    out[n, I_GAP] = gap
+    out[n, I_SX] = sx
+    out[n, I_SY] = sy
+    return n + 1
+
+
+@kernel
+def _turns_needed(angle, speed, margin):
+    """Turns (at 162 / (1 + 5 v) each, v decaying) to bring an angle error within
+    ``margin``; and the speed left."""
+    turns = 0
+    while angle > margin and turns < 10:
+        angle -= TURN_MOMENT / (1.0 + INERTIA_MOMENT * speed)
+        speed *= PLAYER_DECAY
+        turns += 1
+    return turns, speed
+
+
+@kernel
+def _after_dashes(state, p, turns, dashes, heading, power):
+    """The player's position after ``turns`` cycles of coasting and ``dashes`` dashes of
+    ``power`` along ``heading`` (deg; negative power dashes backward). Powers are cut to keep
+    stamina above the recovery threshold. With stamina to spare the dashes are the dash
+    table's (closed form: full power never reaches the speed cap)."""
+    x, y = state[p + PX], state[p + PY]
+    vx, vy = state[p + PVX], state[p + PVY]
+    stamina = state[p + STAMINA]
+    cost = power if power > 0.0 else -2.0 * power
+    ux, uy = unit_deg(heading)
+    if stamina - STAMINA_SAFETY >= cost * dashes and abs(power) >= MAX_POWER:
+        coast = player_travel_factor(turns)
+        slowed = PLAYER_DECAY**turns
+        f = coast + slowed * player_travel_factor(dashes)
+        run = DASH_TABLE[dashes] * state[p + EFFORT] * (1.0 if power > 0.0 else -1.0)
+        return x + vx * f + run * ux, y + vy * f + run * uy
+    for _ in range(turns):
+        x += vx
+        y += vy
+        vx *= PLAYER_DECAY
+        vy *= PLAYER_DECAY
+    for _ in range(dashes):
+        available = max(0.0, stamina - STAMINA_SAFETY)
+        used = min(cost, available)
+        signed = used if power > 0.0 else -0.5 * used
+        accel = signed * DASH_POWER_RATE * state[p + EFFORT]
+        vx += accel * ux
+        vy += accel * uy
+        speed = math.hypot(vx, vy)
+        if speed > PLAYER_SPEED_MAX:
+            vx *= PLAYER_SPEED_MAX / speed
+            vy *= PLAYER_SPEED_MAX / speed
+        x += vx
+        y += vy
+        vx *= PLAYER_DECAY
+        vy *= PLAYER_DECAY
+        stamina -= used
+    return x, y
+
+
+@kernel
+def self_intercept(state, p, goalie, toward_goal, out, first_only=False):
+    """The candidates (rows of ``out``) of player block ``p``; returns how many, ordered by
+    cycle then turns. ``toward_goal`` is the defended goal's x (+52.5 for the keeper) for the
+    goalie's back-dash rule. With ``first_only`` the search stops at the first candidate
+    (all the reach cycle needs)."""
+    n = 0
+    px, py = state[p + PX], state[p + PY]
+    pvx, pvy = state[p + PVX], state[p + PVY]
+    body = state[p + BODY]
+    speed = math.hypot(pvx, pvy)
+    ball_speed = math.hypot(state[BVX], state[BVY])
+    # one cycle
+    bx = state[BX] + state[BVX]
+    by = state[BY] + state[BVY]
+    mx, my = px + pvx, py + pvy
+    control = control_radius(bx, by, goalie)
+    gap = math.hypot(bx - mx, by - my)
+    if gap <= control - CONTROL_BUFFER - 0.05 * ball_speed:
+        n = _row(out, n, 1, 1, 0, 0.0, 0.0, bx, by, gap, mx, my)
+    elif gap < control - 0.075 + MAX_DASH_ACCEL:  # one dash moves at most 0.6 m
+        best_gap = control - 0.075
+        best_power = 0.0
+        best_dir = 0.0
+        found = False
+        for k in range(8):
+            direction = -180.0 + 45.0 * k
+            rate = dash_direction_rate(direction)
+            ux, uy = unit_deg(body + direction)
+            for sign in (1.0, -1.0):
+                for step in range(1, 6):
+                    power = sign * 20.0 * step
+                    cost = power if power > 0.0 else -2.0 * power
+                    if cost > state[p + STAMINA] - STAMINA_SAFETY:
+                        break
+                    accel = abs(power) * rate * DASH_POWER_RATE * state[p + EFFORT] * sign
+                    ex = mx + accel * ux
+                    ey = my + accel * uy
+                    g = math.hypot(bx - ex, by - ey)
+                    if g < best_gap and (not found or abs(power) < abs(best_power)):
+                        best_gap, best_power, best_dir, found = g, power, direction, True
+                        break
+        if found:
+            n = _row(out, n, 1, 0, 1, best_power, best_dir, bx, by, best_gap, mx, my)
+    if first_only and n > 0:
+        return n
+    # more cycles
+    first = 0
+    for cycle in range(2, MAX_CYCLE + 1):
+        if first > 0 and cycle > first + SEARCH_AFTER_FIRST:
+            break
+        f = ball_travel_factor(cycle)
+        bx = state[BX] + state[BVX] * f
+        by = state[BY] + state[BVY] * f
+        if abs(bx) > PITCH_HALF_LENGTH + 5.0 or abs(by) > PITCH_HALF_WIDTH + 5.0:
+            break
+        control = control_radius(bx, by, goalie)
+        pf = (1.0 - PLAYER_DECAY**cycle) / (1.0 - PLAYER_DECAY)
+        ix, iy = px + pvx * pf, py + pvy * pf
+        d = math.hypot(bx - ix, by - iy)
+        if d > control + cycle * 1.0:
+            continue
+        limit = control - (0.4 if cycle <= SHORT_STEPS else 0.225)
+        if d <= control - CONTROL_BUFFER:
+            n = _row(out, n, cycle, 0, 0, 0.0, 0.0, bx, by, d, ix, iy)
+            first = first or cycle
+            if first_only:
+                return n
+            continue
+        target = direction_deg(bx - ix, by - iy)
+        error = abs(normalize_deg(target - body))
+        margin = max(MIN_TURN_THRESHOLD, math.degrees(math.asin(min(1.0, max(0.5, control - 0.25)
+                                                                     / max(d, 1e-9)))))
+        # forward and back: the one needing fewer turns, else the one ending closer
+        best_turns = -1
+        best_gap = 0.0
+        best_power = 0.0
+        best_sx = 0.0
+        best_sy = 0.0
+        for back in (False, True):
+            if back:
+                if error < BACK_DASH_ANGLE:
+                    continue
+                if goalie:
+                    if cycle >= GOALIE_BACK_DASH_CYCLES or \
+                            math.hypot(toward_goal - bx, by) > GOALIE_BACK_DASH_GOAL_DISTANCE:
+                        continue
+                elif cycle >= BACK_DASH_CYCLES:
+                    continue
+                angle = 180.0 - error
+                power = -MAX_POWER
+            else:
+                angle = error
+                power = MAX_POWER
+            turns, _ = _turns_needed(angle, speed, margin)
+            if turns >= cycle:
+                continue
+            # the body while dashing: as it is, or turned to face (back: turn its back to) it
+            dash_body = body if turns == 0 else (target if not back else target + 180.0)
+            sx, sy = _after_dashes(state, p, turns, cycle - turns, dash_body, power)
+            gap = math.hypot(bx - sx, by - sy)
+            ux, uy = unit_deg(dash_body if not back else dash_body + 180.0)
+            along = (bx - sx) * ux + (by - sy) * uy
+            across = abs(-(bx - sx) * uy + (by - sy) * ux)
+            passed = along < 0.0 and across < control - CONTROL_BUFFER
+            if gap <= control - CONTROL_BUFFER or (cycle > SHORT_STEPS and gap < limit) or passed:
+                if best_turns < 0 or turns < best_turns or (turns == best_turns and gap < best_gap):
+                    best_turns, best_gap, best_power, best_sx, best_sy = turns, gap, power, sx, sy
+        if best_turns >= 0:
+            n = _row(out, n, cycle, best_turns, cycle - best_turns, best_power, 0.0, bx, by,
+                     best_gap, best_sx, best_sy)
+            first = first or cycle
+            if first_only:
+                return n
+        if n >= MAX_CANDIDATES - 2:
+            break
+    if n == 0:
+        rx, ry = ball_rest_position(state)
+        d = math.hypot(rx - px, ry - py)
+        error = abs(normalize_deg(direction_deg(rx - px, ry - py) - body))
+        turns, _ = _turns_needed(error, speed, MIN_TURN_THRESHOLD)
+        dashes = cycles_to_reach_distance(d - control_radius(rx, ry, goalie))
+        n = _row(out, n, max(MAX_CYCLE + 1, turns + dashes), turns, dashes, MAX_POWER, 0.0, rx,
+                 ry, d, px, py, True)
+    return n
+
+
+# --- Body_Intercept2009 -----------------------------------------------------------------
+GOALIE_BOX_X = 37.0  # m: x' < -37 in the goalie's own frame (the box shrunk by 1 m)
+GOALIE_BOX_HALF_WIDTH = 19.16  # m
+GOALIE_BEST_GAP = 0.5 * CATCHABLE_REACH  # m, 0.65
+GOALIE_AGGRESSIVE_GAP = 0.5 * KICKABLE_AREA  # m, 0.5425
+OPPONENT_RATE = 0.7  # candidates from 0.7 x opp_min on are left out
+FACE_X = 50.5  # m: with no dash needed, face (50.5, 0.75 y) in the own frame
+FINAL_POINT_TOLERANCE = 2.0  # m
+
+
+@kernel
+def self_reach_cycle(state, p, goalie, toward_goal):
+    """``InterceptTable::selfReachCycle``: the first candidate's cycle (0 when kickable)."""
+    if math.hypot(state[BX] - state[p + PX], state[BY] - state[p + PY]) <= KICKABLE_AREA:
+        return 0
+    out = np.empty((2, N_FIELDS))
+    self_intercept(state, p, goalie, toward_goal, out, True)
+    return int(out[0, I_CYCLE])
+
+
+@kernel
+def best_intercept(state, p, goalie, toward_goal, opp_min, out, n):
+    """``Body_Intercept2009::getBestIntercept`` (body_intercept2009.cpp:224-754): the row of
+    ``out[:n]`` to take. ``toward_goal`` (+52.5 for the keeper, -52.5 for the attacker) turns
+    the own-frame rules into the global frame: forward = away from it."""
+    forward_sign = -1.0 if toward_goal > 0.0 else 1.0  # +x' in global terms
+    aggressive = -1
+    aggressive_score = -1.0e9
+    goalie_best = -1
+    goalie_score = -1.0e9
+    noturn = -1
+    forward = -1
+    forward_score = -1.0e9
+    nearest = -1
+    nearest_d2 = 1.0e18
+    for i in range(n):
+        cycle = out[i, I_CYCLE]
+        if out[i, I_FINAL] > 0.0:
+            continue
+        bx, by = out[i, I_BX], out[i, I_BY]
+        if abs(bx) > PITCH_HALF_LENGTH - 1.0 or abs(by) > PITCH_HALF_WIDTH - 1.0:
+            continue
+        gap = out[i, I_GAP]
+        no_turn = out[i, I_TURNS] == 0
+        if goalie:
+            in_box = forward_sign * bx < -GOALIE_BOX_X and abs(by) < GOALIE_BOX_HALF_WIDTH
+            if in_box and cycle < opp_min - 1 and ((no_turn and gap < GOALIE_BEST_GAP) or gap < 0.01):
+                score = (bx - toward_goal) ** 2 + by * by
+                if score > goalie_score:
+                    goalie_best, goalie_score = i, score
+            if not in_box and cycle < opp_min - 5 and ((no_turn and gap < GOALIE_AGGRESSIVE_GAP)
+                                                        or gap < 0.01):
+                score = forward_sign * bx
+                if score > aggressive_score:
+                    aggressive, aggressive_score = i, score
+        if cycle >= opp_min * OPPONENT_RATE:
+            continue
+        ball_vx = state[BVX] * BALL_DECAY ** cycle
+        ball_vy = state[BVY] * BALL_DECAY ** cycle
+        ball_speed = math.hypot(ball_vx, ball_vy)
+        if no_turn:
+            if noturn < 0:
+                noturn = i
+        elif forward_sign * ball_vx > 0.1 and cycle <= opp_min - 5 and ball_speed > 0.6:
+            score = 10000.0 - min(10000.0, (bx - forward_sign * 65.0) ** 2 + by * by)
+            if score > forward_score:
+                forward, forward_score = i, score
+        else:
+            pf = (1.0 - PLAYER_DECAY**cycle) / (1.0 - PLAYER_DECAY)
+            ix = state[p + PX] + state[p + PVX] * pf
+            iy = state[p + PY] + state[p + PVY] * pf
+            d2 = (bx - ix) ** 2 + (by - iy) ** 2
+            if d2 < nearest_d2:
+                nearest, nearest_d2 = i, d2
+    if aggressive >= 0:
+        return aggressive
+    if goalie_best >= 0:
+        return goalie_best
+    if noturn >= 0 and forward >= 0:
+        c = out[noturn, I_CYCLE]
+        vx = state[BVX] * BALL_DECAY ** c
+        speed = math.hypot(vx, state[BVY] * BALL_DECAY ** c)
+        if forward_sign * vx > 0.1 and (speed > 0.9 or c <= out[forward, I_CYCLE] + 2):
+            return noturn
+        return forward
+    if forward >= 0:
+        return forward
+    fastest_x = forward_sign * out[0, I_BX]
+    c0 = out[0, I_CYCLE]
+    fastest_speed = math.hypot(state[BVX], state[BVY]) * BALL_DECAY ** min(c0, 100.0)
+    if (fastest_x > -33.0 or abs(out[0, I_BY]) > 20.0) and (c0 >= 10 or fastest_speed < 1.2):
+        return 0
+    if noturn >= 0 and nearest >= 0:
+        if out[noturn, I_GAP] <= out[nearest, I_GAP]:
+            return noturn
+        c = out[nearest, I_CYCLE]
+        speed = math.hypot(state[BVX], state[BVY]) * BALL_DECAY ** c
+        if c <= out[noturn, I_CYCLE] + 2 and speed < 0.7:
+            return nearest
+        return noturn
+    if noturn >= 0:
+        return noturn
+    if nearest >= 0:
+        return nearest
+    return 0
+
+
+@kernel
+def intercept_command(state, p, goalie, toward_goal, opp_min, command):
+    """``Body_Intercept2009::execute`` after its opponent check (body_intercept2009.cpp:
+    60-180, 931-1116): to the ball's rest point when nothing is reachable; a turn to face
+    forward when no dash is needed; the candidate's turn (its back toward the ball for a back
+    dash); else its dash, with the exact power near a slow ball, or a look turn when a far
+    interception needs almost no dash. Returns the reach cycle used."""
+    out = np.empty((MAX_CANDIDATES, N_FIELDS))
+    n = self_intercept(state, p, goalie, toward_goal, out)
+    i = best_intercept(state, p, goalie, toward_goal, opp_min, out, n)
+    cycle = int(out[i, I_CYCLE])
+    if out[i, I_FINAL] > 0.0:
+        if not go_to_point(state, p, out[i, I_BX], out[i, I_BY], FINAL_POINT_TOLERANCE,
+                           MAX_POWER, 15.0, False, command):
+            turn_to_point(state, p, state[BX], state[BY], command)
+        return cycle
+    face_x = -FACE_X if toward_goal > 0.0 else FACE_X
+    if out[i, I_DASHES] == 0:
+        turn_to_point(state, p, face_x, 0.75 * state[p + PY], command)
+        return cycle
+    bx, by = out[i, I_BX], out[i, I_BY]
+    pf = (1.0 - PLAYER_DECAY**cycle) / (1.0 - PLAYER_DECAY)
+    ix = state[p + PX] + state[p + PVX] * pf
+    iy = state[p + PY] + state[p + PVY] * pf
+    if out[i, I_TURNS] > 0:
+        target = direction_deg(bx - ix, by - iy)
+        if out[i, I_POWER] < 0.0:
+            target += 180.0
+        set_command(command, cmd.TURN, turn_moment_for(state, p, normalize_deg(
+            target - state[p + BODY])), 0.0)
+        return cycle
+    if cycle == 1:
+        set_command(command, cmd.DASH, out[i, I_POWER], out[i, I_DIR])
+        return cycle
+    power = out[i, I_POWER]
+    ux, uy = unit_deg(state[p + BODY])
+    rel_x = (bx - state[p + PX]) * ux + (by - state[p + PY]) * uy
+    ball_speed = math.hypot(state[BVX], state[BVY]) * BALL_DECAY ** cycle
+    if ball_speed < 1.5 * KICKABLE_AREA and abs(rel_x) < KICKABLE_AREA + DASH_POWER_RATE * 80.0:
+        first = rel_x * (1.0 - PLAYER_DECAY) / (1.0 - PLAYER_DECAY**cycle)
+        first = min(max(first, -PLAYER_SPEED_MAX), PLAYER_SPEED_MAX)
+        vel_x = state[p + PVX] * ux + state[p + PVY] * uy
+        power = (first - vel_x) / (DASH_POWER_RATE * state[p + EFFORT])
+        power = min(max(power, -MAX_POWER), MAX_POWER)
+    if cycle >= 4 and (abs(rel_x) < 0.5 or abs(power) < 5.0):
+        turn_to_point(state, p, face_x, 0.75 * state[p + PY], command)
+        return cycle
+    cost = power if power > 0.0 else -2.0 * power
+    available = max(0.0, state[p + STAMINA] - STAMINA_SAFETY)
+    if cost > available:
+        power = available if power > 0.0 else -0.5 * available
+    set_command(command, cmd.DASH, power, 0.0)
+    return cycle

@@ -1,0 +1,214 @@
+"""The keeper's world model: what it believes about the ball and the attacker, cycle by cycle,
+from what rcssserver lets it see (``TrialRules.perception = "world"``; model §1, §4).
+
+A real player never gets the true state (HFO runs without ``fullstate``). It sees through
+see messages, at the server's timing, within a view cone its neck points, with quantised
+distances and directions, and in between it predicts. keeperlab models that for the keeper,
+the side whose decisions the studies compare:
+
+- **When it sees.** The view width is View_Tactical's choice from the believed ball distance
+  (WIDE beyond 40 m, NORMAL beyond 20 m, WIDE beyond 10 m with the ball more than 120 deg off
+  the body, else NARROW; rcsc/action/view_tactical.cpp). The Agent2D goalie is an NPC with
+  ``synch_see`` (HFO bin/teams/base/config/player.conf): a see every 1 / 2 / 3 cycles for
+  NARROW / NORMAL / WIDE. The keeper behind HFO's agent interface is not (HFO src/HFO.cpp
+  never loads player.conf): its sees come every 75 / 150 / 300 ms (rcssserver
+  player.cpp:1579-1655), and a cycle (100 ms) has one when a see time falls into it.
+- **Where it looks.** The neck turns at most 90 deg to either side of the body
+  (maxneckang), so the cone covers the ball only while it is within 90 deg + half the cone
+  of the body direction. The HFO agent's neck is Neck_TurnToBallOrScan (HFO src/agent.cpp:
+  256-266): it scans the cycle after it saw the ball and turns back to the ball after a cycle
+  without it, so with a NARROW or NORMAL cone the ball is in view every other cycle; a WIDE
+  cone keeps it in view. The goalie's Neck_GoalieTurnNeck looks at the ball, and scans (as
+  above) only with the ball more than 15 m to a side (HFO src/neck_goalie_turn_neck.cpp).
+  Anything within 3 m is sensed with every see, whatever the neck does (visible_distance).
+- **What it sees.** Distances quantised as rcssserver does (log steps of 0.1, then 0.1 m;
+  about +-5 %), directions to whole degrees (:func:`~keeperlab.kernels.perception.
+  seen_position`). A seen ball within 20 m comes with its velocity, as the radial and
+  angular change quantised to 0.02 of the distance and 0.1 deg per cycle; between 20 and 40 m
+  with probability (40 - d) / 20; beyond, never (visualsenderplayer.cpp:312-359, 610-643).
+  Without it, a ball seen within 3 m in two consecutive cycles gets the velocity of its
+  position change; otherwise the believed velocity is kept.
+- **In between.** The believed ball moves with its believed velocity and decays (librcsc
+  BallObject::updateByGame); the believed attacker moves with its believed velocity without
+  decay (PlayerObject). The attacker is seen with the ball when it stands within the cone
+  around the ball's direction, or within 3 m.
+
+The keeper's own position, velocity and body are taken as known (its self-localisation
+error is a few centimetres on the real server's traces). At a trial's reset the beliefs are
+set to the new layout. The attacker decides on the true state (its world model leaves no
+trace in the server's logs to check a model against). Global frame, metres.
+"""
+
+import math
+
+from .geometry import direction_deg, normalize_deg
+from .jit import kernel
+from .perception import QUANTIZE_STEP, quantise, seen_position
+from .state import (
+    ATTACKER,
+    BODY,
+    BVX,
+    BVY,
+    BX,
+    BY,
+    KEEPER,
+    PVX,
+    PVY,
+    PX,
+    PY,
+    WM_AVX,
+    WM_AVY,
+    WM_AX,
+    WM_AY,
+    WM_BALL_SEEN,
+    WM_BVX,
+    WM_BVY,
+    WM_BX,
+    WM_BY,
+    WM_LOOKING,
+    WM_VIEW,
+)
+
+NARROW, NORMAL, WIDE = 0, 1, 2
+SYNCH_CONE = (60.0, 120.0, 180.0)  # deg, synch_see (player.cpp:2150-2177)
+SYNCH_INTERVAL = (1, 2, 3)  # cycles
+AGENT_CONE = (45.0, 90.0, 180.0)  # deg, standard timer (player.cpp:1579-1655)
+AGENT_PERIOD = (75.0, 150.0, 300.0)  # ms
+CYCLE_MS = 100.0
+VISIBLE_DISTANCE = 3.0  # m, visible_distance
+VELOCITY_NEAR = 20.0  # m: a seen ball always comes with its velocity within this
+VELOCITY_FAR = 40.0  # m: and never beyond this
+DIST_CHANGE_STEP = 0.02  # of the distance per cycle
+DIR_CHANGE_STEP = 0.1  # deg per cycle
+CLOSE_VELOCITY = 3.15  # m: position differences give the ball's velocity this close
+WIDE_DISTANCE = 40.0  # m, View_Tactical
+NORMAL_DISTANCE = 20.0
+WIDE_BEHIND_DISTANCE = 10.0
+WIDE_BEHIND_ANGLE = 120.0  # deg off the body
+GOALIE_SCAN_Y = 15.0  # m: Neck_GoalieTurnNeck scans with the ball this far to a side
+BALL_DECAY_BELIEF = 0.94
+NECK_RANGE = 90.0  # deg, maxneckang / -minneckang (rcssserver serverparam.cpp)
+
+
+@kernel
+def reset_beliefs(state):
+    """Beliefs at a trial's start: the new layout, seen."""
+    state[WM_BX], state[WM_BY] = state[BX], state[BY]
+    state[WM_BVX], state[WM_BVY] = state[BVX], state[BVY]
+    state[WM_AX], state[WM_AY] = state[ATTACKER + PX], state[ATTACKER + PY]
+    state[WM_AVX], state[WM_AVY] = state[ATTACKER + PVX], state[ATTACKER + PVY]
+    state[WM_BALL_SEEN] = 1.0
+    state[WM_LOOKING] = 1.0
+    state[WM_VIEW] = NARROW
+
+
+@kernel
+def view_width(state):
+    """View_Tactical's width from the believed ball."""
+    k = KEEPER
+    d = math.hypot(state[WM_BX] - state[k + PX], state[WM_BY] - state[k + PY])
+    if d > WIDE_DISTANCE:
+        return WIDE
+    if d > NORMAL_DISTANCE:
+        return NORMAL
+    angle = abs(normalize_deg(direction_deg(state[WM_BX] - state[k + PX],
+                                            state[WM_BY] - state[k + PY]) - state[k + BODY]))
+    if d > WIDE_BEHIND_DISTANCE and angle > WIDE_BEHIND_ANGLE:
+        return WIDE
+    return NARROW
+
+
+@kernel
+def sees_this_cycle(cycle, width, synch):
+    """Whether a see message arrives for the decision of ``cycle``."""
+    if synch:
+        return cycle % SYNCH_INTERVAL[width] == 0
+    period = AGENT_PERIOD[width]
+    return math.floor(cycle * CYCLE_MS / period) > math.floor((cycle - 1) * CYCLE_MS / period)
+
+
+@kernel
+def _seen_velocity(kx, ky, kvx, kvy, x, y, vx, vy):
+    """The velocity a see's distance and direction change give (quantised)."""
+    dx, dy = x - kx, y - ky
+    d = math.hypot(dx, dy)
+    if d <= 1e-9:
+        return vx, vy
+    ex, ey = dx / d, dy / d
+    rvx, rvy = vx - kvx, vy - kvy
+    seen_d = quantise(math.exp(quantise(math.log(d), QUANTIZE_STEP)), 0.1)
+    dist_chg = seen_d * quantise((rvx * ex + rvy * ey) / d, DIST_CHANGE_STEP)
+    dir_chg = quantise(math.degrees((rvy * ex - rvx * ey) / d), DIR_CHANGE_STEP)
+    lateral = math.radians(dir_chg) * seen_d
+    return kvx + dist_chg * ex - lateral * ey, kvy + dist_chg * ey + lateral * ex
+
+
+@kernel
+def update_beliefs(state, cycle, synch, world_rng):
+    """One cycle of the keeper's perception, before it decides: see (or not) the ball and
+    the attacker, else predict them. ``synch``: the keeper is the Agent2D NPC (synch_see)."""
+    k = KEEPER
+    kx, ky = state[k + PX], state[k + PY]
+    width = int(state[WM_VIEW])
+    see = sees_this_cycle(cycle, width, synch)
+    cone = SYNCH_CONE[width] if synch else AGENT_CONE[width]
+    ball_d = math.hypot(state[BX] - kx, state[BY] - ky)
+    ball_dir = direction_deg(state[BX] - kx, state[BY] - ky)
+    # the neck turns at most 90 deg off the body (maxneckang): the cone can reach the ball
+    # only while it is within 90 deg + half the cone of the body direction
+    reachable = abs(normalize_deg(ball_dir - state[k + BODY])) <= NECK_RANGE + 0.5 * cone
+    looking = reachable and (state[WM_LOOKING] > 0.0 or width == WIDE)
+    # every visual, the 3 m all-round sense included, comes with a see message
+    seen_ball = see and (looking or ball_d <= VISIBLE_DISTANCE)
+    previous_x, previous_y = state[WM_BX], state[WM_BY]
+    if seen_ball:
+        bx, by = seen_position(kx, ky, state[BX], state[BY])
+        in_cone = looking
+        with_velocity = False
+        if in_cone and ball_d < VELOCITY_FAR:
+            with_velocity = ball_d < VELOCITY_NEAR or world_rng.random() < (
+                VELOCITY_FAR - ball_d) / (VELOCITY_FAR - VELOCITY_NEAR)
+        if with_velocity:
+            vx, vy = _seen_velocity(kx, ky, state[k + PVX], state[k + PVY], state[BX],
+                                    state[BY], state[BVX], state[BVY])
+        elif state[WM_BALL_SEEN] > 0.0 and ball_d < CLOSE_VELOCITY:
+            vx = (bx - previous_x) * BALL_DECAY_BELIEF
+            vy = (by - previous_y) * BALL_DECAY_BELIEF
+        else:
+            vx = state[WM_BVX] * BALL_DECAY_BELIEF
+            vy = state[WM_BVY] * BALL_DECAY_BELIEF
+        state[WM_BX], state[WM_BY], state[WM_BVX], state[WM_BVY] = bx, by, vx, vy
+    else:
+        state[WM_BX] += state[WM_BVX]
+        state[WM_BY] += state[WM_BVY]
+        state[WM_BVX] *= BALL_DECAY_BELIEF
+        state[WM_BVY] *= BALL_DECAY_BELIEF
+    # the attacker: seen within 3 m, or with the ball when it stands in the cone around it
+    a = ATTACKER
+    att_d = math.hypot(state[a + PX] - kx, state[a + PY] - ky)
+    att_off = abs(normalize_deg(direction_deg(state[a + PX] - kx, state[a + PY] - ky) - ball_dir))
+    if see and (att_d <= VISIBLE_DISTANCE or (looking and (width == WIDE or att_off < 0.5 * cone))):
+        ax, ay = seen_position(kx, ky, state[a + PX], state[a + PY])
+        if att_d < VELOCITY_NEAR:
+            vx, vy = _seen_velocity(kx, ky, state[k + PVX], state[k + PVY], state[a + PX],
+                                    state[a + PY], state[a + PVX], state[a + PVY])
+        else:
+            vx, vy = state[WM_AVX], state[WM_AVY]
+        state[WM_AX], state[WM_AY], state[WM_AVX], state[WM_AVY] = ax, ay, vx, vy
+    else:
+        state[WM_AX] += state[WM_AVX]
+        state[WM_AY] += state[WM_AVY]
+    # the neck for the next cycle, and the view the decision asks for
+    scans = (not synch) or abs(state[WM_BY]) > GOALIE_SCAN_Y
+    state[WM_LOOKING] = 0.0 if (seen_ball and scans) else 1.0
+    state[WM_BALL_SEEN] = 1.0 if seen_ball else 0.0
+    state[WM_VIEW] = view_width(state)
+
+
+@kernel
+def believed_state(state, out):
+    """``state`` with the ball and the attacker where the keeper believes they are."""
+    out[:] = state
+    out[BX], out[BY], out[BVX], out[BVY] = state[WM_BX], state[WM_BY], state[WM_BVX], state[WM_BVY]
+    out[ATTACKER + PX], out[ATTACKER + PY] = state[WM_AX], state[WM_AY]
+    out[ATTACKER + PVX], out[ATTACKER + PVY] = state[WM_AVX], state[WM_AVY]

@@ -1,0 +1,56 @@
+"""librcsc's interception (SelfInterceptV13 candidates, Body_Intercept2009's choice)."""
+
+import numpy as np
+from builders import make_state
+
+from keeperlab.kernels import commands as cmd
+from keeperlab.kernels import intercept
+from keeperlab.kernels import self_intercept as I
+from keeperlab.kernels import state as S
+
+K, A = S.KEEPER, S.ATTACKER
+
+
+def candidates(state, p, goalie, toward):
+    out = np.empty((I.MAX_CANDIDATES, I.N_FIELDS))
+    n = I.self_intercept(state, p, goalie, toward, out)
+    return out[:n]
+
+
+def test_a_ball_at_rest_ahead_is_reached_with_the_dash_table():
+    state = make_state(ball=(10.0, 0.0), attacker=(4.0, 0.0, 0.0))
+    first = candidates(state, A, False, -52.5)[0]
+    expected = intercept.cycles_to_reach_distance(6.0 - 1.085 + I.CONTROL_BUFFER)
+    assert first[I.I_TURNS] == 0 and abs(first[I.I_CYCLE] - expected) <= 1
+    assert I.self_reach_cycle(state, A, False, -52.5) == first[I.I_CYCLE]
+
+
+def test_the_candidates_come_in_cycle_order_and_a_kickable_ball_is_cycle_0():
+    state = make_state(ball=(10.0, 3.0), ball_vel=(-1.0, 0.5), attacker=(4.0, 0.0, 90.0))
+    rows = candidates(state, A, False, -52.5)
+    assert np.all(np.diff(rows[:, I.I_CYCLE]) >= 0)
+    kickable = make_state(ball=(4.5, 0.0), attacker=(4.0, 0.0, 0.0))
+    assert I.self_reach_cycle(kickable, A, False, -52.5) == 0
+
+
+def test_the_goalie_backs_up_for_a_ball_behind_it_near_its_goal():
+    # a ball rolling past the keeper toward its goal: a back dash, body still facing out
+    state = make_state(ball=(47.0, 0.5), ball_vel=(0.9, 0.0), keeper=(48.0, 0.0, 180.0))
+    rows = candidates(state, K, True, 52.5)
+    assert (rows[:, I.I_POWER] < 0.0).any()
+    far = make_state(ball=(17.0, 0.5), ball_vel=(0.9, 0.0), keeper=(18.0, 0.0, 180.0))
+    assert not (candidates(far, K, True, 52.5)[:, I.I_POWER] < 0.0).any()  # 21 m rule
+
+
+def test_intercept_turns_to_face_forward_when_the_ball_comes_to_it():
+    state = make_state(ball=(44.0, 0.0), ball_vel=(0.5, 0.0), keeper=(45.5, 0.0, 90.0))
+    command = np.zeros(3)
+    I.intercept_command(state, K, True, 52.5, 50, command)
+    assert command[0] == cmd.TURN
+
+
+def test_intercept_dashes_at_a_far_loose_ball():
+    state = make_state(ball=(30.0, 0.0), keeper=(45.0, 0.0, 180.0))
+    command = np.zeros(3)
+    I.intercept_command(state, K, True, 52.5, 50, command)
+    assert command[0] == cmd.DASH and command[1] == 100.0

@@ -1,0 +1,82 @@
+"""The keeper's world model (TrialRules(perception="world")): when it sees, what it sees,
+and what it believes in between."""
+
+import math
+
+import numpy as np
+from builders import make_state
+
+from keeperlab.kernels import state as S
+from keeperlab.kernels import world_model as W
+
+K = S.KEEPER
+
+
+def stepped(state, cycles, synch=False, rng=None):
+    """Beliefs after ``cycles`` perception updates, the true state moving the ball on."""
+    rng = rng or np.random.default_rng(0)
+    seen = []
+    for t in range(cycles):
+        W.update_beliefs(state, t, synch, rng)
+        seen.append(state[S.WM_BALL_SEEN] > 0.0)
+        state[S.BX] += state[S.BVX]
+        state[S.BY] += state[S.BVY]
+        state[S.BVX] *= 0.94
+        state[S.BVY] *= 0.94
+    return seen
+
+
+def test_see_timing_of_the_agent_and_the_npc():
+    agent = [W.sees_this_cycle(t, W.NORMAL, False) for t in range(1, 7)]
+    assert agent == [False, True, True, False, True, True]  # every 150 ms
+    assert all(W.sees_this_cycle(t, W.NARROW, False) for t in range(1, 7))  # every 75 ms
+    assert [W.sees_this_cycle(t, W.WIDE, True) for t in range(6)] == [True, False, False,
+                                                                       True, False, False]
+
+
+def test_the_agents_neck_scans_every_other_cycle_beyond_3_m():
+    state = make_state(ball=(40.0, 2.0), keeper=(50.0, 0.0, 180.0))
+    W.reset_beliefs(state)
+    seen = stepped(state, 8)
+    assert seen == [True, False] * 4  # looks at the ball, then scans
+    close = make_state(ball=(48.0, 0.5), keeper=(50.0, 0.0, 180.0))
+    W.reset_beliefs(close)
+    assert all(stepped(close, 6))  # within 3 m it is sensed with every see
+
+
+def test_the_goalie_npc_keeps_looking_at_a_central_ball():
+    state = make_state(ball=(40.0, 2.0), keeper=(50.0, 0.0, 180.0))
+    W.reset_beliefs(state)
+    assert all(stepped(state, 6, synch=True))
+
+
+def test_a_ball_behind_the_body_is_out_of_the_necks_reach():
+    state = make_state(ball=(40.0, 0.0), keeper=(50.0, 0.0, 0.0))  # facing away
+    W.reset_beliefs(state)
+    assert not any(stepped(state, 4))
+
+
+def test_sightings_are_quantised_and_unseen_balls_are_predicted():
+    state = make_state(ball=(30.0, 5.0), ball_vel=(1.0, 0.0), keeper=(50.0, 0.0, 180.0))
+    W.reset_beliefs(state)
+    state[S.WM_BVX] = 0.0  # it believes the ball at rest: only a sighting corrects that
+    W.update_beliefs(state, 0, True, np.random.default_rng(0))
+    d = math.hypot(30.0 - 50.0, 5.0)
+    error = math.hypot(state[S.WM_BX] - 30.0, state[S.WM_BY] - 5.0)
+    assert 0.0 < error <= 0.055 * d
+    assert abs(state[S.WM_BVX] - 1.0) <= 0.02 * 21.0 + 1e-9  # dist_chg quantisation
+    # now unseen (a scan): the belief moves on with its velocity and decays it
+    state[S.WM_LOOKING] = 0.0
+    x, vx = state[S.WM_BX], state[S.WM_BVX]
+    W.update_beliefs(state, 1, False, np.random.default_rng(0))
+    assert state[S.WM_BX] == x + vx and state[S.WM_BVX] == vx * 0.94
+
+
+def test_the_keeper_decides_on_its_beliefs():
+    state = make_state(ball=(30.0, 5.0), keeper=(50.0, 0.0, 180.0))
+    W.reset_beliefs(state)
+    state[S.WM_BX] = 28.0
+    seen = np.empty_like(state)
+    W.believed_state(state, seen)
+    assert seen[S.BX] == 28.0 and state[S.BX] == 30.0
+    assert seen[K + S.PX] == state[K + S.PX]  # its own state is its own
