@@ -43,6 +43,32 @@ def pure_python(episodes):
     return data["cycles"] / data["seconds"]
 
 
+FIDELITY = {
+    "full state, no agent NOOPs": {"perception": "full", "agent_start_noops": 0},
+    "full state": {"perception": "full"},
+    "quantised vision": {"perception": "quantised"},
+    "keeper world model (default)": {},
+}
+
+
+def fidelity_costs(episodes):
+    """cycles/s of the random and Agent2D keepers under each optional fidelity feature, and
+    its ratio to the default rules, in one run."""
+    from keeperlab import TrialRules, simulate
+
+    costs = {}
+    for keeper in ("random", "agent2d"):
+        rates = {}
+        for name, options in FIDELITY.items():
+            rules = TrialRules(**options)
+            simulate(keeper, episodes=5, seed=0, rules=rules)  # compile / load
+            rates[name] = simulate(keeper, episodes=episodes, seed=1, rules=rules).cycles_per_second
+        default = rates["keeper world model (default)"]
+        costs[keeper] = {name: {"cycles_per_second": rate, "ratio_to_default": rate / default}
+                         for name, rate in rates.items()}
+    return costs
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=1500)
@@ -73,6 +99,7 @@ def main():
     report["training_episodes"] = training.episodes
     report["agent2d_over_random_speed"] = (report["keepers"]["agent2d"]["cycles_per_second"]
                                            / report["keepers"]["random"]["cycles_per_second"])
+    report["fidelity"] = fidelity_costs(args.episodes // 3)
     python_rate = pure_python(3)
     report["pure_python_cycles_per_second"] = python_rate
     report["jit_over_pure_python"] = report["keepers"]["random"]["cycles_per_second"] / python_rate
@@ -88,6 +115,10 @@ def main():
     print(f"Sarsa training: {report['training_episodes']} episodes in "
           f"{report['training_seconds']:.2f} s")
     print(f"pure Python: {python_rate:,.0f} cycles/s; numba is {report['jit_over_pure_python']:,.0f}x faster")
+    for keeper, rows in report["fidelity"].items():
+        for name, row in rows.items():
+            print(f"{keeper:>10} {name:<30} {row['cycles_per_second']:>10,.0f} cycles/s "
+                  f"({row['ratio_to_default']:.2f} x the default)")
 
 
 if __name__ == "__main__":

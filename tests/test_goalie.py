@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from builders import make_state
 
+from keeperlab import simulate
 from keeperlab.kernels import commands as cmd
 from keeperlab.kernels import goalie as G
 from keeperlab.kernels import state as S
@@ -78,7 +79,10 @@ def test_every_flowchart_path(path):
 
 
 def test_paths_with_a_teammate_are_never_taken():
-    assert {G.PATH_A_F, G.PATH_C}.isdisjoint(SITUATIONS)
+    # decisions C and F ask for a teammate: a lone goalie's flowchart never takes them
+    result = simulate("agent2d", episodes=60, seed=5)
+    assert result.decisions[G.PATH_A_F] == 0 and result.decisions[G.PATH_C] == 0
+    assert result.decisions.sum() > 1000
 
 
 def test_catch_when_the_ball_is_within_1_25_m_in_the_box():

@@ -80,3 +80,32 @@ def test_the_keeper_decides_on_its_beliefs():
     W.believed_state(state, seen)
     assert seen[S.BX] == 28.0 and state[S.BX] == 30.0
     assert seen[K + S.PX] == state[K + S.PX]  # its own state is its own
+
+
+def test_after_a_reset_the_attacker_searches_for_the_ball():
+    from keeperlab.kernels.referee import reset_field
+    from keeperlab.rules import TrialRules
+
+    state = make_state(ball=(52.8, 1.0), attacker=(45.0, 0.0, 0.0))  # a goal was just scored
+    W.reset_attacker_belief(state, True)
+    state[S.CYCLE] = 60.0  # a trial was played: the next reset keeps the belief
+    reset_field(state, TrialRules().to_array(), np.random.default_rng(3))
+    assert (state[S.AWM_BX], state[S.AWM_BY]) == (52.8, 1.0)
+    lost_at = found_at = None
+    for t in range(12):
+        W.update_attacker_belief(state, t)
+        if state[S.AWM_LOST] > 0.0 and lost_at is None:
+            lost_at = t
+        if lost_at is not None and state[S.AWM_LOST] == 0.0:
+            found_at = t
+            break
+        if state[S.AWM_LOST] > 0.0:  # searching: it turns toward the other side
+            state[S.ATTACKER + S.BODY] = W.normalize_deg(state[S.ATTACKER + S.BODY] + 90.0)
+    assert lost_at is not None and found_at is not None and found_at > lost_at
+    assert math.hypot(state[S.AWM_BX] - state[S.BX], state[S.AWM_BY] - state[S.BY]) < 2.0
+
+
+def test_a_fresh_run_starts_with_the_ball_seen():
+    state = make_state(ball=(5.0, 1.0), attacker=(0.0, 0.0, 0.0))
+    W.reset_attacker_belief(state, True)
+    assert (state[S.AWM_BX], state[S.AWM_BY]) == (5.0, 1.0) and state[S.AWM_LOST] == 0.0

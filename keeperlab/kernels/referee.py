@@ -50,7 +50,7 @@ from .state import (
     TURNOVER,
     UNTOUCHED,
 )
-from .world_model import reset_beliefs
+from .world_model import reset_attacker_belief, reset_beliefs
 
 IN_GAME, GOAL, CAPTURED_BY_DEFENSE, OUT_OF_BOUNDS, OUT_OF_TIME = 0, 1, 2, 3, 4
 OUTCOME_NAMES = ("IN_GAME", "GOAL", "CAPTURED_BY_DEFENSE", "OUT_OF_BOUNDS", "OUT_OF_TIME")
@@ -95,6 +95,7 @@ def reset_field(state, rules, rng):
         ax = min(max(ax, PLACEMENT_X_MIN), PITCH_HALF_LENGTH)
         ay = min(max(ay, -PLACEMENT_Y_LIMIT), PLACEMENT_Y_LIMIT)
     carry = rules[rp.CARRY_BODY_ANGLE] > 0.0 and state[CYCLE] > 0.0
+    reset_attacker_belief(state, state[CYCLE] <= 0.0)
     attacker_body = state[ATTACKER + BODY] if carry else ATTACKER_CONNECT_BODY
     keeper_body = state[KEEPER + BODY] if carry else KEEPER_CONNECT_BODY
     place_player(state, ATTACKER, ax, ay, attacker_body)

@@ -17,14 +17,8 @@ from ..constants import (
 )
 from . import commands as cmd
 from .geometry import direction_deg, normalize_deg
-from .intercept import (
-    UNREACHABLE,
-    ball_position_after,
-    ball_rest_position,
-    player_travel_factor,
-)
 from .jit import kernel
-from .state import BODY, BX, BY, EFFORT, PVX, PVY, PX, PY, RECOVER_MODE, RECOVERY, STAMINA
+from .state import BODY, BX, EFFORT, PVX, PVY, PX, PY, RECOVER_MODE, RECOVERY, STAMINA
 
 GO_TO_DIR_THRESHOLD = 15.0  # deg, librcsc Body_GoToPoint default angle threshold
 INTERCEPT_TOLERANCE = 0.2  # m, how close Body_Intercept aims at its interception point
@@ -134,24 +128,3 @@ def go_to_point(state, p, tx, ty, tolerance, max_power, dir_threshold, back_ok, 
     power = safety_dash_power(state, p, sign * min(max_power, needed))
     set_command(command, cmd.DASH, power, 0.0)
     return True
-
-
-@kernel
-def intercept_at(state, p, radius, n, command):
-    """librcsc ``Body_Intercept`` (simplified, model §3.1), given the player's reach cycle
-    ``n`` (:func:`~keeperlab.kernels.intercept.reach_cycles`): go to the ball's predicted
-    position at n, the earliest point the ball can be controlled with ``radius``; to the
-    ball's rest point when there is none within 100 cycles; just turn to the ball when it
-    will come within reach without dashing."""
-    if n == UNREACHABLE:
-        tx, ty = ball_rest_position(state)
-    else:
-        tx, ty = ball_position_after(state, n)
-    f = player_travel_factor(n)
-    ix = state[p + PX] + state[p + PVX] * f
-    iy = state[p + PY] + state[p + PVY] * f
-    if n != UNREACHABLE and math.hypot(tx - ix, ty - iy) <= radius:
-        turn_to_point(state, p, state[BX], state[BY], command)
-    elif not go_to_point(state, p, tx, ty, INTERCEPT_TOLERANCE, MAX_POWER, GO_TO_DIR_THRESHOLD,
-                         False, command):
-        turn_to_point(state, p, state[BX], state[BY], command)

@@ -68,7 +68,17 @@ WM_BALL_SEEN = _WM + 8  # 1 when the ball was seen last cycle
 WM_LOOKING = _WM + 9  # 1 when the neck points at the ball this cycle
 WM_VIEW = _WM + 10  # view width code (NARROW, NORMAL, WIDE)
 
-STATE_SIZE = _WM + 11
+# the attacker's belief of the ball (keeperlab.kernels.world_model)
+_AWM = _WM + 11
+AWM_BX = _AWM + 0  # m
+AWM_BY = _AWM + 1
+AWM_BVX = _AWM + 2  # m/cycle
+AWM_BVY = _AWM + 3
+AWM_MISSES = _AWM + 4  # sees in which the believed ball should have been seen and was not
+AWM_LOST = _AWM + 5  # 1 once that happened twice: the ball is searched for
+AWM_VIEW = _AWM + 6  # view width code
+
+STATE_SIZE = _AWM + 7
 
 NOBODY, HOLDER_ATTACKER, HOLDER_KEEPER = 0, 1, 2
 NO_INTENTION, INTENTION_DRIBBLE, INTENTION_TURN = 0, 1, 2

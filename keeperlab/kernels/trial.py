@@ -13,15 +13,34 @@ import numpy as np
 from . import commands as cmd
 from . import params as rp
 from .attacker import attacker_command
+from .geometry import direction_deg, normalize_deg
 from .goalie import N_PATHS, agent2d_goalie_command
 from .jit import kernel
 from .keeper_actions import INTERCEPT, MOVE, keeper_action_command
 from .perception import perceive
 from .physics import advance, apply_command, recover_stamina, resolve_collisions
 from .referee import IN_GAME, analyse, reset_field
-from .skills import update_recover_mode
-from .state import ATTACKER, CYCLE, INTENTION, KEEPER, N_INTENTION, STATE_SIZE
-from .world_model import believed_state, update_beliefs
+from .skills import turn_to_angle, update_recover_mode
+from .state import (
+    ATTACKER,
+    AWM_BX,
+    AWM_BY,
+    AWM_LOST,
+    BODY,
+    CYCLE,
+    INTENTION,
+    KEEPER,
+    N_INTENTION,
+    PX,
+    PY,
+    STATE_SIZE,
+)
+from .world_model import (
+    attacker_believed_state,
+    believed_state,
+    update_attacker_belief,
+    update_beliefs,
+)
 
 # keeper behaviours a cycle understands: the two HFO actions, standing still, and the
 # Agent2D goalkeeper
@@ -59,10 +78,10 @@ def keeper_command(state, rules, behaviour, command):
 @kernel
 def decide(state, rules, behaviour, commands):
     """Both agents' body commands for this cycle, each decided on what it perceives
-    (``TrialRules.perception``): the keeper on its world model (the beliefs the cycle's
-    perception update left in the state) or, quantised, on what it sees this cycle; the
-    attacker on the true state or, quantised, on what it sees (its queued intention is
-    carried back into the true state). Returns the keeper's flowchart path."""
+    (``TrialRules.perception``): with "world" the keeper on its world model and the attacker
+    on its belief of the ball (searching for it while it is lost), with "quantised" both on
+    what they see this cycle, with "full" both on the true state. The attacker's queued
+    intention is carried back into the true state. Returns the keeper's flowchart path."""
     mode = rules[rp.PERCEPTION]
     if mode == rp.PERCEPTION_FULL:
         attacker_command(state, commands[0])
@@ -74,9 +93,24 @@ def decide(state, rules, behaviour, commands):
         state[INTENTION:INTENTION + N_INTENTION] = seen[INTENTION:INTENTION + N_INTENTION]
         perceive(state, KEEPER, seen)
     else:
-        attacker_command(state, commands[0])
+        if state[AWM_LOST] > 0.0:
+            search_ball(state, ATTACKER, commands[0])
+        else:
+            attacker_believed_state(state, seen)
+            attacker_command(seen, commands[0])
+            state[INTENTION:INTENTION + N_INTENTION] = seen[INTENTION:INTENTION + N_INTENTION]
         believed_state(state, seen)
     return keeper_command(seen, rules, behaviour, commands[1])
+
+
+@kernel
+def search_ball(state, p, command):
+    """``Bhv_ScanField::findBall`` for a player that lost the ball: face the ball's last
+    believed position, or the other way once it faces it (its WIDE cone covers the rest)."""
+    target = direction_deg(state[AWM_BX] - state[p + PX], state[AWM_BY] - state[p + PY])
+    if abs(normalize_deg(target - state[p + BODY])) < 90.0:
+        target += 180.0
+    turn_to_angle(state, p, target, command)
 
 
 @kernel
@@ -92,6 +126,7 @@ def step_cycle(state, rules, behaviour, world_rng, commands, decisions):
     update_recover_mode(state, KEEPER)
     if rules[rp.PERCEPTION] == rp.PERCEPTION_WORLD:
         update_beliefs(state, state[CYCLE], behaviour == BEHAVIOUR_AGENT2D, world_rng)
+        update_attacker_belief(state, state[CYCLE])
     path = decide(state, rules, behaviour, commands)
     if path >= 0:
         decisions[path] += 1

@@ -34,9 +34,14 @@ the side whose decisions the studies compare:
   around the ball's direction, or within 3 m.
 
 The keeper's own position, velocity and body are taken as known (its self-localisation
-error is a few centimetres on the real server's traces). At a trial's reset the beliefs are
-set to the new layout. The attacker decides on the true state (its world model leaves no
-trace in the server's logs to check a model against). Global frame, metres.
+error is a few centimetres on the real server's traces). At a trial's reset the keeper's
+beliefs are set to the new layout.
+
+The attacker's belief of the ball is modelled too (its belief of the keeper is the true
+state): an NPC with synch_see whose neck follows the believed ball. At a trial's reset it
+still believes the ball where it last saw it; a believed ball that should be in view and is
+not there in two sees is forgotten, and the attacker searches for it with a WIDE view. Global
+frame, metres.
 """
 
 import math
@@ -46,6 +51,13 @@ from .jit import kernel
 from .perception import QUANTIZE_STEP, quantise, seen_position
 from .state import (
     ATTACKER,
+    AWM_BVX,
+    AWM_BVY,
+    AWM_BX,
+    AWM_BY,
+    AWM_LOST,
+    AWM_MISSES,
+    AWM_VIEW,
     BODY,
     BVX,
     BVY,
@@ -212,3 +224,109 @@ def believed_state(state, out):
     out[BX], out[BY], out[BVX], out[BVY] = state[WM_BX], state[WM_BY], state[WM_BVX], state[WM_BVY]
     out[ATTACKER + PX], out[ATTACKER + PY] = state[WM_AX], state[WM_AY]
     out[ATTACKER + PVX], out[ATTACKER + PVY] = state[WM_AVX], state[WM_AVY]
+
+
+# --- the attacker's belief of the ball ------------------------------------------------------
+SEARCH_COUNT = 2  # sees with the believed ball in view but not there: it is forgotten
+
+
+@kernel
+def attacker_view_width(state):
+    """View_Tactical for the attacker from its believed ball: WIDE beyond 40 m or while
+    searching, NORMAL beyond 20 m or beyond 10 m with nobody within 5 m of the ball, WIDE
+    beyond 10 m with the ball more than 120 deg off the body, else NARROW (View_Synch)."""
+    if state[AWM_LOST] > 0.0:
+        return WIDE
+    a = ATTACKER
+    dx, dy = state[AWM_BX] - state[a + PX], state[AWM_BY] - state[a + PY]
+    d = math.hypot(dx, dy)
+    if d > WIDE_DISTANCE:
+        return WIDE
+    if d > NORMAL_DISTANCE:
+        return NORMAL
+    if d > WIDE_BEHIND_DISTANCE:
+        if abs(normalize_deg(direction_deg(dx, dy) - state[a + BODY])) > WIDE_BEHIND_ANGLE:
+            return WIDE
+        keeper_near = math.hypot(state[KEEPER + PX] - state[AWM_BX],
+                                 state[KEEPER + PY] - state[AWM_BY]) < 5.0
+        if not keeper_near:
+            return NORMAL
+    return NARROW
+
+
+@kernel
+def reset_attacker_belief(state, fresh):
+    """At a trial's reset the attacker still believes the ball where it last saw it (the
+    server places the ball anew; nothing tells the player); in the first trial of a run it
+    has seen the ball before the kick-off (``fresh``)."""
+    if fresh:
+        state[AWM_BX], state[AWM_BY] = state[BX], state[BY]
+        state[AWM_BVX], state[AWM_BVY] = state[BVX], state[BVY]
+        state[AWM_MISSES] = 0.0
+        state[AWM_LOST] = 0.0
+        state[AWM_VIEW] = NARROW
+
+
+@kernel
+def attacker_cone_direction(state):
+    """Where the attacker's view cone points: at the believed ball, as far as the neck
+    turns, or along the body while it searches for the ball."""
+    a = ATTACKER
+    body = state[a + BODY]
+    if state[AWM_LOST] > 0.0:
+        return body
+    off = normalize_deg(direction_deg(state[AWM_BX] - state[a + PX],
+                                      state[AWM_BY] - state[a + PY]) - body)
+    return body + min(max(off, -NECK_RANGE), NECK_RANGE)
+
+
+@kernel
+def update_attacker_belief(state, cycle):
+    """One cycle of the attacker's perception of the ball (the Agent2D NPC: synch_see,
+    View_Tactical, the neck on the believed ball): seen within 3 m or in the cone, quantised;
+    a believed ball that should be in view and is not there twice is forgotten, and the
+    attacker searches (rcsc/player/world_model.cpp ghost check; SamplePlayer::doPreprocess
+    searches once the ball is lost); otherwise the belief is predicted."""
+    a = ATTACKER
+    ax, ay = state[a + PX], state[a + PY]
+    width = int(state[AWM_VIEW])
+    see = cycle % SYNCH_INTERVAL[width] == 0
+    half = 0.5 * SYNCH_CONE[width]
+    cone_dir = attacker_cone_direction(state)
+    true_d = math.hypot(state[BX] - ax, state[BY] - ay)
+    true_off = abs(normalize_deg(direction_deg(state[BX] - ax, state[BY] - ay) - cone_dir))
+    if see and (true_d <= VISIBLE_DISTANCE or true_off < half):
+        bx, by = seen_position(ax, ay, state[BX], state[BY])
+        if true_d < VELOCITY_NEAR and true_off < half:
+            vx, vy = _seen_velocity(ax, ay, state[a + PVX], state[a + PVY], state[BX], state[BY],
+                                    state[BVX], state[BVY])
+        elif true_d < CLOSE_VELOCITY and state[AWM_MISSES] == 0.0 and state[AWM_LOST] == 0.0:
+            vx = (bx - state[AWM_BX]) * BALL_DECAY_BELIEF
+            vy = (by - state[AWM_BY]) * BALL_DECAY_BELIEF
+        else:
+            vx, vy = state[AWM_BVX] * BALL_DECAY_BELIEF, state[AWM_BVY] * BALL_DECAY_BELIEF
+        state[AWM_BX], state[AWM_BY], state[AWM_BVX], state[AWM_BVY] = bx, by, vx, vy
+        state[AWM_MISSES] = 0.0
+        state[AWM_LOST] = 0.0
+    else:
+        if see and state[AWM_LOST] == 0.0:
+            bel_d = math.hypot(state[AWM_BX] - ax, state[AWM_BY] - ay)
+            bel_off = abs(normalize_deg(direction_deg(state[AWM_BX] - ax, state[AWM_BY] - ay)
+                                        - cone_dir))
+            if bel_d <= VISIBLE_DISTANCE or bel_off < half:
+                state[AWM_MISSES] += 1.0
+                if state[AWM_MISSES] >= SEARCH_COUNT:
+                    state[AWM_LOST] = 1.0
+        state[AWM_BX] += state[AWM_BVX]
+        state[AWM_BY] += state[AWM_BVY]
+        state[AWM_BVX] *= BALL_DECAY_BELIEF
+        state[AWM_BVY] *= BALL_DECAY_BELIEF
+    state[AWM_VIEW] = attacker_view_width(state)
+
+
+@kernel
+def attacker_believed_state(state, out):
+    """``state`` with the ball where the attacker believes it is."""
+    out[:] = state
+    out[BX], out[BY] = state[AWM_BX], state[AWM_BY]
+    out[BVX], out[BVY] = state[AWM_BVX], state[AWM_BVY]
