@@ -17,6 +17,7 @@ def _project_root():
 
 REPOSITORY = _project_root()
 NOTEBOOKS = REPOSITORY / "notebooks"
+REFERENCE = REPOSITORY / "data" / "reference"  # the real server's committed reference data
 
 
 @dataclass(frozen=True)
@@ -67,7 +68,8 @@ ARTEFACTS = (
                       "paper/figures/validation-lengths.png",
                       "paper/figures/validation-residuals.png")),
     Artefact("report", "report.ipynb", "the reproduction report paper/README.md",
-             full={}, smoke={}, outputs=("paper/README.md",)),
+             full={"reference_dir": ""}, smoke={"reference_dir": ""},
+             outputs=("paper/README.md",)),
 )
 BY_ID = {a.id: a for a in ARTEFACTS}
 
@@ -108,6 +110,10 @@ def run(only=None, smoke=False, output_dir=REPOSITORY, overrides=None, progress=
         parameters = dict(artefact.smoke if smoke else artefact.full)
         parameters.update((overrides or {}).get(artefact.id, {}))
         parameters["output_dir"] = str(output_dir)
+        if "reference_dir" in notebook_parameters(artefact) and not parameters.get("reference_dir"):
+            # absolute: the kernel runs in notebooks/, and an installed keeperlab cannot tell
+            # where the checkout is from there
+            parameters["reference_dir"] = str(REFERENCE)
         check_parameters(artefact, parameters)
         executed = output_dir / "paper" / "notebooks" / artefact.notebook
         executed.parent.mkdir(parents=True, exist_ok=True)

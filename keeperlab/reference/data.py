@@ -25,9 +25,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..registry import REPOSITORY
+from ..registry import REFERENCE as DEFAULT_FOLDER
 
-DEFAULT_FOLDER = REPOSITORY / "data" / "reference"
 KEEPERS = ("move", "intercept", "random", "agent2d")
 
 

@@ -30,6 +30,7 @@ from . import logs
 from .launcher import AGENT2D, KEEPERS, hfo_launcher, run_block
 
 HFO_COMMITS = {"LARG/HFO": "b8b2a1d", "mhauskn/rcssserver": "82212ee", "mhauskn/librcsc": "d222758"}
+AGENT_START_OFFSET = 2  # cycles from a trial's start to the agent's first action (HFO.cpp:147)
 AGENT_STATUS = {"Goal": "GOAL", "CapturedByDefense": "CAPTURED_BY_DEFENSE",
                 "OutOfBounds": "OUT_OF_BOUNDS", "OutOfTime": "OUT_OF_TIME"}
 
@@ -163,16 +164,20 @@ def series_trials(folder, keeper, series):
 
 def agent_actions(block_folder, server_trials, trace):
     """The keeper agent's action per cycle of a recorded block, aligned with the game log:
-    agent step k of a trial is the command received at cycle start + k + d, where the offset
-    d (found per trial, 0..3) is the one at which the agent's own position (its features)
-    best matches the server's. Returns a frame (cycle, keeper_action, keeper_seen_x,
-    keeper_seen_y, ball_seen_x, ball_seen_y) in global coordinates."""
+    agent step k of a trial is the command received at cycle start + k + d. After a trial's
+    end the agent takes HFO's NOOP steps, so d = 2 for every trial but the block's first
+    (``AGENT_START_OFFSET``; matching positions gives 2 for 97 % of the INTERCEPT and random
+    keepers' trials, the rest being first trials, and cannot tell for a keeper standing
+    still); for the first, d (0..3) is the offset at which what the agent's features say of
+    its own position and of the ball best matches the server's. Returns a frame (cycle,
+    keeper_action, and where the agent believed itself, the ball and the attacker, in global
+    coordinates)."""
     path = Path(block_folder) / "agent_trace.csv"
     if not path.exists():
         return pd.DataFrame(columns=["cycle", "keeper_action"])
     steps = pd.read_csv(path)
     pairs = align_agent(server_trials, agent_rows(block_folder))
-    true = trace.set_index("cycle")[["keeper_x", "keeper_y"]]
+    true = trace.set_index("cycle")[["keeper_x", "keeper_y", "ball_x", "ball_y"]]
     parts = []
     for i, j in pairs:
         agent_trial = j + 1  # the agent numbers its trials 1, 2, ... in order
@@ -180,12 +185,15 @@ def agent_actions(block_folder, server_trials, trace):
         if own.empty:
             continue
         start = server_trials[i].start
-        best, best_error = 0, np.inf
-        for d in range(4):
+        best, best_error = AGENT_START_OFFSET, np.inf
+        for d in (range(4) if i == 0 else ()):
             cycles = start + own.step.to_numpy() + d
             known = true.reindex(cycles)
-            error = np.nanmedian(np.hypot(-own.self_x.to_numpy() - known.keeper_x.to_numpy(),
-                                          -own.self_y.to_numpy() - known.keeper_y.to_numpy()))
+            self_error = np.hypot(-own.self_x.to_numpy() - known.keeper_x.to_numpy(),
+                                  -own.self_y.to_numpy() - known.keeper_y.to_numpy())
+            ball_error = np.hypot(-own.ball_x.to_numpy() - known.ball_x.to_numpy(),
+                                  -own.ball_y.to_numpy() - known.ball_y.to_numpy())
+            error = np.nanmedian(self_error + ball_error)
             if error < best_error:
                 best, best_error = d, error
         parts.append(pd.DataFrame({
