@@ -29,7 +29,8 @@ def test_each_keeper_stays_within_its_documented_gap(committed, k, keeper):
     real_rate = 100.0 * float((real.outcome != "GOAL").mean())
     assert committed.loc[("real", keeper), "success %"] == pytest.approx(real_rate)
     recorded_gap = abs(committed.loc[("simulator", keeper), "success %"] - real_rate)
-    window = max(3.0, recorded_gap) + 1e-9
+    # The CSV keeps six decimals; 1e-3 points is far below one trial (100/1500 points).
+    window = max(3.0, recorded_gap) + 1e-3
     seed = np.random.SeedSequence(PARAMETERS["master_seed"], spawn_key=(k,))
     result = simulate(keeper, PARAMETERS["trials"], seed)
     assert abs(100.0 * result.success_rate - real_rate) <= window, (

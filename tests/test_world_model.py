@@ -36,29 +36,29 @@ def test_see_timing_of_the_agent_and_the_npc():
 
 def test_the_agents_neck_scans_every_other_cycle_beyond_3_m():
     state = make_state(ball=(40.0, 2.0), keeper=(50.0, 0.0, 180.0))
-    W.reset_beliefs(state)
+    W.reset_beliefs(state, True)
     seen = stepped(state, 8)
     assert seen == [True, False] * 4  # looks at the ball, then scans
     close = make_state(ball=(48.0, 0.5), keeper=(50.0, 0.0, 180.0))
-    W.reset_beliefs(close)
+    W.reset_beliefs(close, True)
     assert all(stepped(close, 6))  # within 3 m it is sensed with every see
 
 
 def test_the_goalie_npc_keeps_looking_at_a_central_ball():
     state = make_state(ball=(40.0, 2.0), keeper=(50.0, 0.0, 180.0))
-    W.reset_beliefs(state)
+    W.reset_beliefs(state, True)
     assert all(stepped(state, 6, synch=True))
 
 
 def test_a_ball_behind_the_body_is_out_of_the_necks_reach():
     state = make_state(ball=(40.0, 0.0), keeper=(50.0, 0.0, 0.0))  # facing away
-    W.reset_beliefs(state)
+    W.reset_beliefs(state, True)
     assert not any(stepped(state, 4))
 
 
 def test_sightings_are_quantised_and_unseen_balls_are_predicted():
     state = make_state(ball=(30.0, 5.0), ball_vel=(1.0, 0.0), keeper=(50.0, 0.0, 180.0))
-    W.reset_beliefs(state)
+    W.reset_beliefs(state, True)
     state[S.WM_BVX] = 0.0  # it believes the ball at rest: only a sighting corrects that
     W.update_beliefs(state, 0, True, np.random.default_rng(0))
     d = math.hypot(30.0 - 50.0, 5.0)
@@ -74,7 +74,7 @@ def test_sightings_are_quantised_and_unseen_balls_are_predicted():
 
 def test_the_keeper_decides_on_its_beliefs():
     state = make_state(ball=(30.0, 5.0), keeper=(50.0, 0.0, 180.0))
-    W.reset_beliefs(state)
+    W.reset_beliefs(state, True)
     state[S.WM_BX] = 28.0
     seen = np.empty_like(state)
     W.believed_state(state, seen)
@@ -109,3 +109,22 @@ def test_a_fresh_run_starts_with_the_ball_seen():
     state = make_state(ball=(5.0, 1.0), attacker=(0.0, 0.0, 0.0))
     W.reset_attacker_belief(state, True)
     assert (state[S.AWM_BX], state[S.AWM_BY]) == (5.0, 1.0) and state[S.AWM_LOST] == 0.0
+
+
+def test_the_keeper_forgets_a_ghost_and_finds_the_ball():
+    # after a goal the keeper still believes the ball in its net; the new ball is elsewhere
+    state = make_state(ball=(8.0, -10.0), keeper=(50.0, 0.0, 0.0))
+    W.reset_beliefs(state, True)
+    state[S.WM_BX], state[S.WM_BY] = 53.0, 1.0
+    W.reset_beliefs(state, False)  # a later trial's reset keeps the belief
+    assert (state[S.WM_BX], state[S.WM_BY]) == (53.0, 1.0)
+    lost = found = None
+    for t in range(20):
+        W.update_beliefs(state, t, False, np.random.default_rng(0))
+        if state[S.WM_LOST] > 0.0 and lost is None:
+            lost = t
+        if lost is not None and state[S.WM_LOST] == 0.0:
+            found = t
+            break
+    assert lost is not None and found is not None
+    assert math.hypot(state[S.WM_BX] - 8.0, state[S.WM_BY] + 10.0) < 3.0

@@ -96,6 +96,7 @@ def reset_field(state, rules, rng):
         ay = min(max(ay, -PLACEMENT_Y_LIMIT), PLACEMENT_Y_LIMIT)
     carry = rules[rp.CARRY_BODY_ANGLE] > 0.0 and state[CYCLE] > 0.0
     reset_attacker_belief(state, state[CYCLE] <= 0.0)
+    reset_beliefs(state, state[CYCLE] <= 0.0)
     attacker_body = state[ATTACKER + BODY] if carry else ATTACKER_CONNECT_BODY
     keeper_body = state[KEEPER + BODY] if carry else KEEPER_CONNECT_BODY
     place_player(state, ATTACKER, ax, ay, attacker_body)
@@ -108,7 +109,6 @@ def reset_field(state, rules, rng):
     state[HOLDER] = NOBODY
     state[OUTCOME] = IN_GAME
     state[INTENTION] = NO_INTENTION
-    reset_beliefs(state)
 
 
 @kernel

@@ -67,9 +67,11 @@ WM_AVY = _WM + 7
 WM_BALL_SEEN = _WM + 8  # 1 when the ball was seen last cycle
 WM_LOOKING = _WM + 9  # 1 when the neck points at the ball this cycle
 WM_VIEW = _WM + 10  # view width code (NARROW, NORMAL, WIDE)
+WM_MISSES = _WM + 11  # sees in which the believed ball should have been seen and was not
+WM_LOST = _WM + 12  # 1 once that happened twice: the ball is searched for
 
 # the attacker's belief of the ball (keeperlab.kernels.world_model)
-_AWM = _WM + 11
+_AWM = _WM + 13
 AWM_BX = _AWM + 0  # m
 AWM_BY = _AWM + 1
 AWM_BVX = _AWM + 2  # m/cycle

@@ -33,9 +33,13 @@ the side whose decisions the studies compare:
   decay (PlayerObject). The attacker is seen with the ball when it stands within the cone
   around the ball's direction, or within 3 m.
 
+- **Ghosts.** Nothing tells a player that the server placed the ball anew at a trial's
+  reset: it goes on believing it where it was. A believed ball that should be in view and
+  is not there in two sees is forgotten (librcsc's ghost check), and the player scans for it
+  with a WIDE view (the neck over its range, one side and then the other).
+
 The keeper's own position, velocity and body are taken as known (its self-localisation
-error is a few centimetres on the real server's traces). At a trial's reset the keeper's
-beliefs are set to the new layout.
+error is a few centimetres on the real server's traces).
 
 The attacker's belief of the ball is modelled too (its belief of the keeper is the true
 state): an NPC with synch_see whose neck follows the believed ball. At a trial's reset it
@@ -78,6 +82,8 @@ from .state import (
     WM_BX,
     WM_BY,
     WM_LOOKING,
+    WM_LOST,
+    WM_MISSES,
     WM_VIEW,
 )
 
@@ -100,18 +106,25 @@ WIDE_BEHIND_ANGLE = 120.0  # deg off the body
 GOALIE_SCAN_Y = 15.0  # m: Neck_GoalieTurnNeck scans with the ball this far to a side
 BALL_DECAY_BELIEF = 0.94
 NECK_RANGE = 90.0  # deg, maxneckang / -minneckang (rcssserver serverparam.cpp)
+GHOST_SEES = 2  # sees with the believed ball in view but not there: it is forgotten
 
 
 @kernel
-def reset_beliefs(state):
-    """Beliefs at a trial's start: the new layout, seen."""
-    state[WM_BX], state[WM_BY] = state[BX], state[BY]
-    state[WM_BVX], state[WM_BVY] = state[BVX], state[BVY]
-    state[WM_AX], state[WM_AY] = state[ATTACKER + PX], state[ATTACKER + PY]
-    state[WM_AVX], state[WM_AVY] = state[ATTACKER + PVX], state[ATTACKER + PVY]
-    state[WM_BALL_SEEN] = 1.0
-    state[WM_LOOKING] = 1.0
-    state[WM_VIEW] = NARROW
+def reset_beliefs(state, fresh):
+    """The keeper's beliefs at a trial's reset. Nothing tells it that the server placed the
+    ball and the attacker anew: it goes on believing what it believed (the ball in the goal
+    after a goal, ...) until it sees otherwise. In a run's first trial (``fresh``) it has
+    seen the layout before the kick-off."""
+    if fresh:
+        state[WM_BX], state[WM_BY] = state[BX], state[BY]
+        state[WM_BVX], state[WM_BVY] = state[BVX], state[BVY]
+        state[WM_AX], state[WM_AY] = state[ATTACKER + PX], state[ATTACKER + PY]
+        state[WM_AVX], state[WM_AVY] = state[ATTACKER + PVX], state[ATTACKER + PVY]
+        state[WM_BALL_SEEN] = 1.0
+        state[WM_LOOKING] = 1.0
+        state[WM_VIEW] = NARROW
+        state[WM_MISSES] = 0.0
+        state[WM_LOST] = 0.0
 
 
 @kernel
@@ -166,16 +179,35 @@ def update_beliefs(state, cycle, synch, world_rng):
     cone = SYNCH_CONE[width] if synch else AGENT_CONE[width]
     ball_d = math.hypot(state[BX] - kx, state[BY] - ky)
     ball_dir = direction_deg(state[BX] - kx, state[BY] - ky)
-    # the neck turns at most 90 deg off the body (maxneckang): the cone can reach the ball
-    # only while it is within 90 deg + half the cone of the body direction
-    reachable = abs(normalize_deg(ball_dir - state[k + BODY])) <= NECK_RANGE + 0.5 * cone
-    looking = reachable and (state[WM_LOOKING] > 0.0 or width == WIDE)
+    body = state[k + BODY]
+    lost = state[WM_LOST] > 0.0
+    if lost:
+        # Neck_ScanField over the neck's range: one side of the body, then the other
+        centre = body + (NECK_RANGE if int(cycle) % 2 == 0 else -NECK_RANGE)
+        looking = True
+    else:
+        # the neck points at the believed ball, as far as it turns (maxneckang)
+        off = normalize_deg(direction_deg(state[WM_BX] - kx, state[WM_BY] - ky) - body)
+        centre = body + min(max(off, -NECK_RANGE), NECK_RANGE)
+        looking = state[WM_LOOKING] > 0.0 or width == WIDE
+    in_view = looking and abs(normalize_deg(ball_dir - centre)) < 0.5 * cone
     # every visual, the 3 m all-round sense included, comes with a see message
-    seen_ball = see and (looking or ball_d <= VISIBLE_DISTANCE)
+    seen_ball = see and (in_view or ball_d <= VISIBLE_DISTANCE)
+    if see and not seen_ball and looking and not lost:
+        believed_d = math.hypot(state[WM_BX] - kx, state[WM_BY] - ky)
+        believed_off = abs(normalize_deg(direction_deg(state[WM_BX] - kx, state[WM_BY] - ky)
+                                         - centre))
+        if believed_d <= VISIBLE_DISTANCE or believed_off < 0.5 * cone:
+            state[WM_MISSES] += 1.0  # it should be there, and is not: a ghost
+            if state[WM_MISSES] >= GHOST_SEES:
+                state[WM_LOST] = 1.0
+    if seen_ball:
+        state[WM_MISSES] = 0.0
+        state[WM_LOST] = 0.0
     previous_x, previous_y = state[WM_BX], state[WM_BY]
     if seen_ball:
         bx, by = seen_position(kx, ky, state[BX], state[BY])
-        in_cone = looking
+        in_cone = in_view
         with_velocity = False
         if in_cone and ball_d < VELOCITY_FAR:
             with_velocity = ball_d < VELOCITY_NEAR or world_rng.random() < (
@@ -199,7 +231,7 @@ def update_beliefs(state, cycle, synch, world_rng):
     a = ATTACKER
     att_d = math.hypot(state[a + PX] - kx, state[a + PY] - ky)
     att_off = abs(normalize_deg(direction_deg(state[a + PX] - kx, state[a + PY] - ky) - ball_dir))
-    if see and (att_d <= VISIBLE_DISTANCE or (looking and (width == WIDE or att_off < 0.5 * cone))):
+    if see and (att_d <= VISIBLE_DISTANCE or (in_view and (width == WIDE or att_off < 0.5 * cone))):
         ax, ay = seen_position(kx, ky, state[a + PX], state[a + PY])
         if att_d < VELOCITY_NEAR:
             vx, vy = _seen_velocity(kx, ky, state[k + PVX], state[k + PVY], state[a + PX],
@@ -214,7 +246,7 @@ def update_beliefs(state, cycle, synch, world_rng):
     scans = (not synch) or abs(state[WM_BY]) > GOALIE_SCAN_Y
     state[WM_LOOKING] = 0.0 if (seen_ball and scans) else 1.0
     state[WM_BALL_SEEN] = 1.0 if seen_ball else 0.0
-    state[WM_VIEW] = view_width(state)
+    state[WM_VIEW] = WIDE if state[WM_LOST] > 0.0 else view_width(state)
 
 
 @kernel
@@ -227,7 +259,6 @@ def believed_state(state, out):
 
 
 # --- the attacker's belief of the ball ------------------------------------------------------
-SEARCH_COUNT = 2  # sees with the believed ball in view but not there: it is forgotten
 
 
 @kernel
@@ -315,7 +346,7 @@ def update_attacker_belief(state, cycle):
                                         - cone_dir))
             if bel_d <= VISIBLE_DISTANCE or bel_off < half:
                 state[AWM_MISSES] += 1.0
-                if state[AWM_MISSES] >= SEARCH_COUNT:
+                if state[AWM_MISSES] >= GHOST_SEES:
                     state[AWM_LOST] = 1.0
         state[AWM_BX] += state[AWM_BVX]
         state[AWM_BY] += state[AWM_BVY]
