@@ -33,9 +33,10 @@ class TrialRules:
             ``place()`` does (True); False resets them to their connection angles each trial.
         perception: what the agents decide on. "world" (the default): the keeper on its
             world model (:mod:`keeperlab.kernels.world_model`: rcssserver's see timing,
-            view cone and neck, quantised sightings, prediction in between), the attacker on
-            the true state; "quantised": both see the ball and the other player every cycle,
-            quantised (:mod:`keeperlab.kernels.perception`); "full": both on the true state.
+            view cone and neck, quantised sightings, prediction in between, ghosts), the
+            attacker on its own belief of the ball and the keeper's true state;
+            "quantised": both see the ball and the other player every cycle, quantised
+            (:mod:`keeperlab.kernels.perception`); "full": both on the true state.
         agent_start_noops: cycles at the start of a trial in which a keeper played through
             HFO's agent interface (MOVE, INTERCEPT, random, Sarsa; not the Agent2D goalie)
             sends no command: ``HFOEnvironment::step`` takes three NOOP steps after every
