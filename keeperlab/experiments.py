@@ -19,7 +19,6 @@ import numpy as np
 import pandas as pd
 
 from .checks import check_int
-from .outcomes import TERMINAL_OUTCOMES
 from .rules import TrialRules
 from .sarsa import Convergence, SarsaParams, evaluate, train
 from .simulator import KEEPERS, simulate
@@ -27,7 +26,6 @@ from .store import write_with_provenance
 
 SARSA = "sarsa"
 STRATEGIES = ("agent2d", "random", SARSA, "move", "intercept")
-OUTCOME_COLUMNS = tuple(o.name for o in TERMINAL_OUTCOMES)
 
 
 def evaluation_seed(master_seed, experiment):

@@ -35,7 +35,6 @@ from .skills import (
 from .state import ATTACKER, BX, BY, KEEPER, PVX, PVY, PX, PY
 
 MOVE, INTERCEPT = 0, 1
-ACTION_NAMES = ("MOVE", "INTERCEPT")
 
 TACKLE_MIN_PROBABILITY = 0.8  # Bhv_BasicTackle(0.8, ...) in Bhv_BasicMove
 INTERCEPT_MARGIN_CYCLES = 3  # Bhv_BasicMove: intercept if self_min < opp_min + 3

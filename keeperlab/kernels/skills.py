@@ -21,13 +21,11 @@ from .jit import kernel
 from .state import BODY, BX, EFFORT, PVX, PVY, PX, PY, RECOVER_MODE, RECOVERY, STAMINA
 
 GO_TO_DIR_THRESHOLD = 15.0  # deg, librcsc Body_GoToPoint default angle threshold
-INTERCEPT_TOLERANCE = 0.2  # m, how close Body_Intercept aims at its interception point
 STAMINA_RESERVE = RECOVER_DEC_THR * STAMINA_MAX + 1.0  # stamina kept by safety dash power
 NORMAL_DASH_RATE = 1.7  # Strategy::get_normal_dash_power: min(1.7 x stamina_inc, max power)
 RECOVER_MODE_ENTER = 0.5  # recover mode below 0.5 stamina_max (HFO src/strategy.cpp:1167) ...
 RECOVER_MODE_LEAVE = 0.7  # ... until above 0.7 stamina_max (strategy.cpp:1171)
 RECOVER_MODE_DASH = 25.0  # stamina_inc - 25 in recover mode (strategy.cpp:1195)
-DEFENSE_LINE_BALL_RANGE = 20.0  # m: max power while the ball is within 20 m of our line
 
 
 @kernel
@@ -68,10 +66,11 @@ def normal_dash_power(state, p, defender):
     (strategy.cpp:1184). For a lone ``defender`` (the keeper) librcsc's defence line is the
     ball's x in its own frame (``WorldModel::updateOurDefenseLine``, world_model.cpp:3721-3811:
     the line of a team with one player is 0, pulled back to the ball behind it), so the
-    keeper dashes at full power whenever the ball is in front of it; the lone attacker's line
-    is 0, never ahead of it. Otherwise 45 x recovery - 25 in recover mode, else
-    1.7 x 45 x recovery ("normal mode"; the kickable-teammate, offside-area and
-    opponent-ball branches need teammates or an offside line and are left out)."""
+    keeper dashes at full power whenever the ball is in front of it (the ball is then always
+    within 20 m of the line); the lone attacker's line is 0, never ahead of it. Otherwise
+    45 x recovery - 25 in recover mode, else 1.7 x 45 x recovery ("normal mode"; the
+    kickable-teammate, offside-area and opponent-ball branches need teammates or an offside
+    line and are left out)."""
     if defender and state[BX] < state[p + PX]:
         return MAX_POWER
     inc = STAMINA_INC_MAX * state[p + RECOVERY]

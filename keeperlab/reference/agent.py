@@ -34,7 +34,6 @@ import numpy as np
 # body angle, ball x, y, kickable, goal distance, goal angle, open goal angle, nearest
 # opponent distance, opponent x, y, unum, last action status, stamina.
 SELF_X, SELF_Y, BALL_X, BALL_Y, OPPONENT_X, OPPONENT_Y = 0, 1, 3, 4, 10, 11
-FEATURES = 15
 # Features are normalised as f = 2 (v - lo) / (hi - lo) - 1 (src/feature_extractor.cpp);
 # for the defender x spans [-57.75, 5.25] and y [-37.4, 37.4] m, in its own frame.
 X_LOW, X_SPAN = -57.75, 63.0

@@ -22,7 +22,6 @@ from scipy import stats
 from ..validation import wilson
 
 PERMUTATIONS = 100_000
-EPISODES = 50
 
 
 def block_successes(trials, keeper, series=None, blocks=None):
