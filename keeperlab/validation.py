@@ -578,6 +578,8 @@ def report_markdown(result, provenance, blocks, figures="figures"):
         "length within 10 %):", "",
         _table(tests, 3),
         _table(verdicts(outcomes, tests)),
+        "What is known of the gaps that remain: `docs/modelling.md`, *What still differs* "
+        "([here](../docs/modelling.md#what-still-differs)).", "",
         f"![{FIGURES['validation-rates']}]({figures}/validation-rates.png)", "",
         f"![{FIGURES['validation-lengths']}]({figures}/validation-lengths.png)", "",
         "## Behaviour in the traces", "",
