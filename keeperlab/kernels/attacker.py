@@ -470,6 +470,21 @@ def in_penalty_area(x, y):
 
 
 @kernel
+def _goalie_in_time(state, n_dash, bonus, step, dx, dy, control, back_dash):
+    """The generators' last goalie test: its ``n_dash`` dashes, its turns towards (dx, dy)
+    from its inertia point (plus one cycle when it turns), less its ``bonus``, fit into the
+    attacker's ``step`` cycles."""
+    if n_dash - bonus > step:
+        return False  # turns only add cycles
+    k = KEEPER
+    n_turn = predict_player_turn_cycle(state[k + BODY], math.hypot(state[k + PVX], state[k + PVY]),
+                                       math.hypot(dx, dy), direction_deg(dx, dy), control,
+                                       back_dash)
+    n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
+    return n_step - bonus <= step
+
+
+@kernel
 def short_dribble_goalie_first(state, p, tx, ty, step):
     """``ShortDribbleGenerator::checkOpponent`` against the goalie (short_dribble_generator.cpp:
     716-865): whether it gets to the trap point (tx, ty) no later than ``step`` cycles. Its
@@ -503,12 +518,7 @@ def short_dribble_goalie_first(state, p, tx, ty, step):
         bonus += 1
     if state[k + FROZEN] > 0.0:
         bonus = -5
-    if n_dash - bonus > step:
-        return False  # turns only add cycles
-    n_turn = predict_player_turn_cycle(state[k + BODY], math.hypot(state[k + PVX], state[k + PVY]),
-                                       target_dist, direction_deg(tx - ox, ty - oy), control, True)
-    n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
-    return n_step - bonus <= step
+    return _goalie_in_time(state, n_dash, bonus, step, tx - ox, ty - oy, control, True)
 
 
 @kernel
@@ -549,12 +559,7 @@ def self_pass_goalie_first(state, p, tx, ty, step):
         bonus += 1
     else:
         bonus = 0
-    if n_dash - bonus > step:
-        return False  # turns only add cycles
-    n_turn = predict_player_turn_cycle(state[k + BODY], math.hypot(state[k + PVX], state[k + PVY]),
-                                       target_dist, direction_deg(tx - ox, ty - oy), control, False)
-    n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
-    return n_step - bonus <= step
+    return _goalie_in_time(state, n_dash, bonus, step, tx - ox, ty - oy, control, False)
 
 
 @kernel

@@ -98,6 +98,14 @@ def _power(accel, rate_limit):
 
 
 @kernel
+def _last_kick(vx, vy, rate, ux, uy, first_speed):
+    """The last kick of a sequence, the ball at velocity (vx, vy) and kick rate ``rate``: the
+    fastest speed along (ux, uy) it reaches, at most ``first_speed``, and the power it takes."""
+    speed = min(max_speed_along(vx, vy, rate, ux, uy), first_speed)
+    return speed, _power(math.hypot(ux * speed - vx, uy * speed - vy), rate)
+
+
+@kernel
 def _score(speed, first_speed, allowed, kicks, first_power, last_power, penalty):
     score = 1000.0 - penalty
     if speed < first_speed - 1e-9:
@@ -127,8 +135,7 @@ def plan_kicks(state, p, angle, first_speed, allowed, max_kicks):
     bvx, bvy = state[BVX], state[BVY]
     accel_now = min(MAX_POWER * kick_power_rate(state, p), BALL_ACCEL_MAX)
     # one kick
-    speed = min(max_speed_along(bvx, bvy, accel_now, ux, uy), first_speed)
-    power = _power(math.hypot(ux * speed - bvx, uy * speed - bvy), accel_now)
+    speed, power = _last_kick(bvx, bvy, accel_now, ux, uy, first_speed)
     best = _score(speed, first_speed, allowed, 1, power, power, 0.0)
     best_speed, best_kicks = speed, 1
     best_vx, best_vy = ux * speed, uy * speed
@@ -146,8 +153,7 @@ def plan_kicks(state, p, angle, first_speed, allowed, max_kicks):
         p1 = _power(a1, accel_now)
         # two kicks: the second from sub-target i
         in_x, in_y = v1x * BALL_DECAY, v1y * BALL_DECAY
-        speed = min(max_speed_along(in_x, in_y, rate1, ux, uy), first_speed)
-        p2 = _power(math.hypot(ux * speed - in_x, uy * speed - in_y), rate1)
+        speed, p2 = _last_kick(in_x, in_y, rate1, ux, uy, first_speed)
         score = _score(speed, first_speed, allowed, 2, p1, p2, pen1)
         if score > best:
             best, best_speed, best_kicks, best_vx, best_vy = score, speed, 2, v1x, v1y
@@ -164,8 +170,7 @@ def plan_kicks(state, p, angle, first_speed, allowed, max_kicks):
             if pen2 < 0.0:
                 continue
             in2x, in2y = v2x * BALL_DECAY, v2y * BALL_DECAY
-            speed = min(max_speed_along(in2x, in2y, rate2, ux, uy), first_speed)
-            p3 = _power(math.hypot(ux * speed - in2x, uy * speed - in2y), rate2)
+            speed, p3 = _last_kick(in2x, in2y, rate2, ux, uy, first_speed)
             score = _score(speed, first_speed, allowed, 3, p1, p3, pen1 + pen2)
             if score > best:
                 best, best_speed, best_kicks, best_vx, best_vy = score, speed, 3, v1x, v1y
