@@ -105,5 +105,4 @@ KEEPER_CONNECT_BODY = 180.0  # deg, right team connects facing -x
 FORMATION_GOALIE_HOME_X = 50.0  # m, global; formations-dt gives the goalie (-50, 0) own frame
 FORMATION_GOALIE_HOME_Y = 0.0
 GOALIE_CATCH_DISTANCE = CATCHABLE_REACH - 0.05  # 1.25 m, RoleGoalie catch test (model §4.1)
-INTERCEPT_MAX_CYCLES = 100  # cycles searched by Body_Intercept (model §3.1)
 REACH_MAX_CYCLES = 50  # cycles searched by the reach estimate (model §4.5)

@@ -13,6 +13,9 @@ the measurement.
   shots (a kick after which the ball heads into the goal mouth at >= 1.5 m/cycle), their
   cycle, distance, speed and angle to the keeper, kicks per trial, the keeper's distance from
   its goal line when a shot leaves, where and how captures happen.
+- :func:`duels`, :func:`play_out`, :func:`duel_table`: the keeper's duel with the attacker,
+  and the simulator playing out the real server's own duel states, which separates a gap in
+  how a duel is reached from a gap in how it is played.
 - :func:`one_step`: replay each recorded (state, commands) pair through keeperlab's physics
   with the noise off and compare with the next recorded state, in units of rcssserver's noise
   bound for that step.
@@ -222,6 +225,64 @@ def capture_table(traces, outcomes):
                "ball x (median, m)": float(np.median(xs)) if xs else math.nan}
         for kind in ("caught", "after a shot", "from the attacker", "loose ball"):
             row[f"{kind} %"] = 100 * float((kinds == kind).mean()) if len(kinds) else math.nan
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+DUEL_DISTANCE = 3.0  # m: the keeper this close to a ball the attacker can kick starts a duel
+DUEL_REPEATS = 40  # times the simulator plays out each real duel state
+
+
+def duels(trace):
+    """Each trial's first duel row: the ball kickable for the attacker with the keeper within
+    ``DUEL_DISTANCE`` of it, and the attacker sending a command (the trial goes on)."""
+    attacker = np.hypot(trace.ball_x - trace.attacker_x, trace.ball_y - trace.attacker_y)
+    keeper = np.hypot(trace.ball_x - trace.keeper_x, trace.ball_y - trace.keeper_y)
+    rows = trace[(attacker <= KICKABLE_AREA) & (keeper < DUEL_DISTANCE)
+                 & (trace.attacker_command != "")]
+    return rows.groupby(_trial_keys(trace)).head(1).reset_index(drop=True)
+
+
+def play_out(rows, keeper, rules=None, repeats=DUEL_REPEATS, seed=0):
+    """The simulator's outcome shares from recorded rows: each row's state (both players
+    believing it, the attacker holding the ball) played to the trial's end ``repeats``
+    times with ``keeper``. Returns a Series of shares (%) by outcome name."""
+    from .kernels.referee import OUTCOME_NAMES
+    from .kernels.replay import play_out as play
+    from .rules import TrialRules
+    from .simulator import KEEPERS as POLICIES
+    from .simulator import generators
+
+    states = trace_states(rows)
+    states[:, layout.PREV_BX], states[:, layout.PREV_BY] = states[:, layout.BX], states[:, layout.BY]
+    states[:, layout.HOLDER] = layout.HOLDER_ATTACKER
+    _, world, policy = generators(seed)
+    counts = play(states, (rules or TrialRules()).to_array(), POLICIES[keeper], repeats,
+                  world, policy).sum(axis=0)
+    return pd.Series(100 * counts[1:] / counts.sum(), index=list(OUTCOME_NAMES[1:]))
+
+
+def duel_table(traces, outcomes, rules=None):
+    """Where the INTERCEPT gap comes from, per keeper: the share of trials with a duel, the
+    goal share after it on each system, and the simulator playing out the real server's own
+    duel states (``outcomes`` as for :func:`capture_table`)."""
+    rows = []
+    for keeper in dict.fromkeys(k for _, k in traces):
+        row = {"keeper": keeper}
+        real_duels = None
+        for system in SYSTEMS:
+            trace = traces[(system, keeper)]
+            keys = _trial_keys(trace)
+            first = duels(trace).merge(outcomes[(system, keeper)], on=keys)
+            n = trace.groupby(keys).ngroups
+            row[f"{system}: trials with a duel %"] = 100 * len(first) / n
+            row[f"{system}: GOAL after it %"] = 100 * float((first.outcome == "GOAL").mean())
+            if system == "real":
+                real_duels = first
+        played = play_out(real_duels, keeper, rules) if len(real_duels) else None
+        row["simulator from the real duels: GOAL %"] = (
+            played["GOAL"] if played is not None else math.nan)
+        row["real duels"] = len(real_duels)
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -513,7 +574,8 @@ def run(reference=None, trials=1500, seed=0, rules=None, keepers=KEEPERS):
                            for s in SYSTEMS], ignore_index=True)
     return {"trials": trials_frame, "outcomes": outcome_table(trials_frame),
             "tests": rate_tests(trials_frame), "behaviour": behaviour_table(traces),
-            "captures": capture_table(traces, outcomes), "steps": steps,
+            "captures": capture_table(traces, outcomes),
+            "duels": duel_table(traces, outcomes, rules), "steps": steps,
             "residuals": residuals, "attacker": attacker, "keeper": keeper_rows,
             "attacker_summary": agreement_summary(attacker, ["kickable"]),
             "attacker_crosstab": pd.crosstab(attacker.real, attacker.ours),
@@ -591,6 +653,13 @@ def report_markdown(result, provenance, blocks, figures="figures"):
         "= a shot in the last 15 cycles; *from the attacker* = the attacker within 2 m of the "
         "ball; otherwise a *loose ball*.", "",
         _table(result["captures"]),
+        f"The duel: a trial's first cycle with the ball kickable for the attacker and the "
+        f"keeper within {DUEL_DISTANCE:g} m of it. The last column plays each of the real "
+        f"server's duel states to the trial's end {DUEL_REPEATS} times in the simulator (both "
+        "players starting from a belief equal to the state): against the simulator's own "
+        "duels, it separates a gap in how the duel is reached from a gap in how it is played.",
+        "",
+        _table(result["duels"]),
         "## One-step physics", "",
         "Each recorded step (state, both commands) -> next state replayed through keeperlab's "
         "physics with the noise off. rcssserver adds to every velocity a vector of uniform "

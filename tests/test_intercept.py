@@ -1,4 +1,5 @@
-"""The reach model against a naive pure-Python reference (model §4.5)."""
+"""Another player's reach as librcsc's world model predicts it (``PlayerIntercept``, model
+§4.5) against a plain pure-Python reading of player_intercept.cpp and intercept_table.cpp."""
 
 import math
 
@@ -11,61 +12,109 @@ from keeperlab.kernels import intercept
 from keeperlab.kernels import state as S
 
 
-def naive_reach(ball, vel, pos, pvel, body, radius, max_cycles):
-    """Straight from the spec: smallest n with turns + dashes <= n, from inertia positions."""
-    if math.dist(ball, pos) <= radius:
+def dashes_to_cover(distance):
+    """PlayerType::cyclesToReachDistance: full-power dashes from rest, 1 mm tolerance."""
+    if distance <= 0.001:
         return 0
-    for n in range(1, max_cycles + 1):
-        bf = (1 - C.BALL_DECAY**n) / (1 - C.BALL_DECAY)
-        pf = (1 - C.PLAYER_DECAY**n) / (1 - C.PLAYER_DECAY)
-        bx, by = ball[0] + vel[0] * bf, ball[1] + vel[1] * bf
-        ix, iy = pos[0] + pvel[0] * pf, pos[1] + pvel[1] * pf
-        d = math.hypot(bx - ix, by - iy)
-        if d <= radius:
-            return n
-        dashes, covered, speed = 0, 0.0, 0.0
-        while covered < d - radius:
-            speed = speed * C.PLAYER_DECAY + 0.6
-            covered += speed
-            dashes += 1
-        error = abs((math.degrees(math.atan2(by - iy, bx - ix)) - body + 180) % 360 - 180)
-        tol = max(12.0, math.degrees(math.asin(min(1.0, radius / d))))
-        turns = 0
-        if error > tol and not (error > 180 - tol and d < 5.0):
-            left, v = error - tol, math.hypot(*pvel)
-            while left > 0 and turns < 3:
-                left -= 180.0 / (1 + 5 * v)
-                v *= C.PLAYER_DECAY
-                turns += 1
-        if turns + dashes <= n:
-            return n
-    return intercept.UNREACHABLE
+    covered, speed, n = 0.0, 0.0, 0
+    while covered < distance - 0.001:
+        speed = min(speed + 0.6, 1.0)
+        covered += speed
+        speed *= C.PLAYER_DECAY
+        n += 1
+    return n
 
 
-def test_reach_cycles_matches_naive_reference():
+def ball_cache(ball, vel, observer_kickable):
+    if observer_kickable:
+        return [tuple(ball), tuple(ball)]
+    cache = [tuple(ball)]
+    (bx, by), (vx, vy) = ball, vel
+    for i in range(1, 31):
+        bx, by = bx + vx, by + vy
+        vx, vy = vx * C.BALL_DECAY, vy * C.BALL_DECAY
+        cache.append((bx, by))
+        if (i >= 5 and math.hypot(vx, vy) < 0.01) or abs(bx) > 57.5 or abs(by) > 39.0:
+            break
+    return cache
+
+
+def naive_reach(ball, vel, pos, pvel, body, observer, goalie):
+    def control(x, y):
+        return 1.3 if goalie and abs(x) > 36.0 and abs(y) < 20.16 else C.KICKABLE_AREA
+
+    def inertia(n):
+        f = (1 - C.PLAYER_DECAY**n) / (1 - C.PLAYER_DECAY)
+        return pos[0] + pvel[0] * f, pos[1] + pvel[1] * f
+
+    def turns(n, target, area):
+        ix, iy = inertia(n)
+        d = math.dist(target, (ix, iy))
+        margin = max(12.0, math.degrees(math.asin(area / d)) if area < d else 180.0)
+        diff = abs((math.degrees(math.atan2(target[1] - iy, target[0] - ix)) - body + 180) % 360
+                   - 180)
+        if d < 5.0 and diff > 90.0:
+            diff = 180.0 - diff
+        return 1 if diff > margin else 0
+
+    to_observer = math.dist(pos, observer)
+    error = min(0.25, 0.02 * math.dist(ball, observer)) + min(0.25, 0.02 * to_observer)
+    if math.dist(ball, pos) < C.KICKABLE_AREA + error:
+        return 0
+    cache = ball_cache(ball, vel, math.dist(ball, observer) <= C.KICKABLE_AREA)
+    heading = math.atan2(vel[1], vel[0]) if math.hypot(*vel) > 0 else 0.0
+    lateral = abs(-(pos[0] - ball[0]) * math.sin(heading) + (pos[1] - ball[1]) * math.cos(heading))
+    for n in range(int(lateral // 1.0), len(cache)):
+        area = control(*cache[n])
+        if area + n + 0.5 < math.dist(pos, cache[n]):
+            continue
+        t = turns(n, cache[n], area)
+        gap = math.dist(cache[n], inertia(n)) - area
+        if n - t >= 0 and (gap < 0 or dashes_to_cover(gap) <= n - t):
+            return n
+    last = cache[-1]
+    area = control(*last)
+    gap = math.dist(last, inertia(100)) - area - 0.03 * to_observer
+    if gap < 0:
+        return len(cache)
+    return max(len(cache), turns(100, last, area) + max(1, dashes_to_cover(gap)))
+
+
+def test_player_reach_matches_a_plain_reading_of_the_source():
     rng = np.random.default_rng(0)
-    for _ in range(400):
+    for _ in range(600):
         ball = rng.uniform([0, -30], [52, 30])
-        vel = rng.uniform(-2, 2, 2)
+        vel = rng.uniform(-2, 2, 2) * rng.integers(0, 2)
         pos = rng.uniform([0, -30], [52, 30])
         pvel = rng.uniform(-0.5, 0.5, 2)
         body = rng.uniform(-180, 180)
+        observer = rng.uniform([0, -30], [52, 30])
+        goalie = bool(rng.integers(0, 2))
         state = make_state(ball=tuple(ball), ball_vel=tuple(vel), attacker=(*pos, body),
-                           attacker_vel=tuple(pvel))
-        expected = naive_reach(ball, vel, pos, pvel, body, C.KICKABLE_AREA, 50)
-        assert intercept.reach_cycles(state, S.ATTACKER, C.KICKABLE_AREA, 50) == expected
+                           attacker_vel=tuple(pvel), keeper=(*observer, 0.0))
+        expected = naive_reach(ball, vel, pos, pvel, body, observer, goalie)
+        assert intercept.player_reach_cycle(state, S.ATTACKER, goalie, S.KEEPER) == expected
 
 
-@pytest.mark.parametrize("distance,expected", [(0.5, 0), (1.6, 1), (3.4, 3), (10.0, 10)])
+@pytest.mark.parametrize("distance,expected", [(0.5, 0), (1.6, 1), (3.4, 3), (10.0, 9)])
 def test_reach_of_a_resting_ball_ahead(distance, expected):
-    state = make_state(ball=(distance, 0.0), attacker=(0.0, 0.0, 0.0))
-    # within 1.085 at once; otherwise dashes from rest: 0.6, 1.44, 2.376, ... m
-    assert intercept.reach_cycles(state, S.ATTACKER, C.KICKABLE_AREA, 50) == expected
+    # within 1.085 (+ the observer's error margins) at once; otherwise dashes from rest cover
+    # 0.6, 1.44, 2.376, ... m; a resting ball's cache ends at cycle 5, so 10 m away is the
+    # final point's estimate: 8.915 m less 3 % of the 20 m to the observer, 9 dashes
+    state = make_state(ball=(distance, 0.0), attacker=(0.0, 0.0, 0.0), keeper=(0.0, 20.0, 0.0))
+    assert intercept.player_reach_cycle(state, S.ATTACKER, False, S.KEEPER) == expected
 
 
-def test_a_ball_behind_costs_a_turn():
-    ahead = make_state(ball=(10.0, 0.0), attacker=(0.0, 0.0, 0.0))
-    behind = make_state(ball=(-10.0, 0.0), attacker=(0.0, 0.0, 0.0))
-    a = intercept.reach_cycles(ahead, S.ATTACKER, C.KICKABLE_AREA, 50)
-    b = intercept.reach_cycles(behind, S.ATTACKER, C.KICKABLE_AREA, 50)
-    assert b == a + 1
+def test_a_ball_behind_costs_one_turn_at_most():
+    ahead = make_state(ball=(10.0, 0.0), attacker=(0.0, 0.0, 0.0), keeper=(0.0, 20.0, 0.0))
+    behind = make_state(ball=(-10.0, 0.0), attacker=(0.0, 0.0, 0.0), keeper=(0.0, 20.0, 0.0))
+    side = make_state(ball=(0.0, 10.0), attacker=(0.0, 0.0, 0.0), keeper=(0.0, 20.0, 0.0))
+    a = intercept.player_reach_cycle(ahead, S.ATTACKER, False, S.KEEPER)
+    assert intercept.player_reach_cycle(behind, S.ATTACKER, False, S.KEEPER) == a + 1
+    assert intercept.player_reach_cycle(side, S.ATTACKER, False, S.KEEPER) == a + 1
+
+
+def test_a_goalie_reaches_with_its_catchable_area_in_its_penalty_area():
+    box = make_state(ball=(45.0, 0.0), attacker=(46.9, 0.0, 180.0), keeper=(30.0, 0.0, 0.0))
+    assert intercept.player_reach_cycle(box, S.ATTACKER, True, S.KEEPER) == 1
+    assert intercept.player_reach_cycle(box, S.ATTACKER, False, S.KEEPER) == 2

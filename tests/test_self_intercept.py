@@ -54,3 +54,16 @@ def test_intercept_dashes_at_a_far_loose_ball():
     command = np.zeros(3)
     I.intercept_command(state, K, True, 52.5, 50, command)
     assert command[0] == cmd.DASH and command[1] == 100.0
+
+
+def test_the_long_step_runs_over_a_ball_off_the_dash_line():
+    # a ball running away 8 deg off the body: no turn (within the 12.5 deg margin), and the
+    # dash line passes 1.4 m from the ball, yet librcsc's long step counts a run past its
+    # point as a reach, the lateral gap left out (self_intercept_v13.cpp:2398-2403)
+    state = make_state(ball=(2.5, 0.0), ball_vel=(1.1, 0.15), attacker=(0.0, 0.0, 0.0),
+                       attacker_vel=(0.3, 0.0))
+    first = candidates(state, A, False, -52.5)[0]
+    assert first[I.I_TURNS] == 0 and first[I.I_FINAL] == 0.0
+    assert I.SHORT_STEPS < first[I.I_CYCLE] <= I.MAX_CYCLE
+    ball_y = first[I.I_BY]
+    assert ball_y > 1.085  # the ball's point is farther than the kickable area off the line

@@ -98,3 +98,19 @@ def test_a_shot_is_a_fast_kick_toward_the_mouth():
     assert kicks.speed.iloc[0] == pytest.approx(2.8)
     assert kicks.keeper_from_line.iloc[0] == pytest.approx(2.5)
     assert kicks.angle_to_keeper.iloc[0] == pytest.approx(math.degrees(math.atan2(1, 10)))
+
+
+def test_duel_states_played_out_give_the_simulators_own_rates():
+    # a duel state rebuilt from a trace's row and played on must behave as the trial did:
+    # missing state (the attacker's belief, the holder) once showed as 7 % goals against 29 %
+    trace, trials = v.simulated("intercept", 300, 5)
+    first = v.duels(trace).merge(trials[["trial", "outcome"]], on="trial")
+    assert len(first) > 200
+    attacker = np.hypot(first.ball_x - first.attacker_x, first.ball_y - first.attacker_y)
+    keeper = np.hypot(first.ball_x - first.keeper_x, first.ball_y - first.keeper_y)
+    assert (attacker <= 1.085).all() and (keeper < v.DUEL_DISTANCE).all()
+    played = v.play_out(first, "intercept", repeats=4, seed=1)
+    assert played.sum() == pytest.approx(100.0)
+    own = 100.0 * float((first.outcome == "GOAL").mean())
+    assert abs(played["GOAL"] - own) < 10.0
+    assert played.equals(v.play_out(first, "intercept", repeats=4, seed=1))

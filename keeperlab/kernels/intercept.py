@@ -1,11 +1,13 @@
-"""The intercept-cycle model: ball prediction and how many cycles a player needs to reach it
-(model §4.5, librcsc ``player_intercept.cpp`` / ``self_intercept_v13.cpp``, simplified).
+"""The intercept-cycle model: ball prediction, the dash table, and how many cycles another
+player needs to reach the ball as a librcsc world model predicts it (model §4.5,
+rcsc/player/player_intercept.cpp, intercept_table.cpp).
 
-A player reaches the ball at cycle n when the ball's predicted position b_n lies within its
-control radius of the player's inertia position after n cycles, or when the turns needed to
-face b_n plus the full-power dashes needed to cover the remaining distance fit into n cycles.
-Agent2D computes ``self_min`` and ``opp_min`` this way for both players, and the attacker's
-shoot and dribble generators use the same test against the goalie.
+A player's reach (:func:`player_reach_cycle`) is the first cycle of the predicted ball path
+whose ball lies within its control radius of its inertia point, or within at most one turn
+plus the full-power dashes from rest needed to cover the rest; past the path's end, an
+estimate for its last point. The attacker predicts the keeper's reach this way (``opp_min``
+in Bhv_BasicMove, Body_Intercept2009) and the keepers the attacker's; a player's own reach is
+:mod:`.self_intercept`'s.
 """
 
 import math
@@ -14,9 +16,15 @@ import numpy as np
 
 from ..constants import (
     BALL_DECAY,
+    CATCHABLE_REACH,
     INERTIA_MOMENT,
+    KICKABLE_AREA,
     MAX_DASH_ACCEL,
     MAX_MOMENT,
+    PENALTY_AREA_HALF_WIDTH,
+    PENALTY_AREA_X,
+    PITCH_HALF_LENGTH,
+    PITCH_HALF_WIDTH,
     PLAYER_DECAY,
     PLAYER_REAL_SPEED_MAX,
     REACH_MAX_CYCLES,
@@ -25,10 +33,7 @@ from .geometry import direction_deg, normalize_deg
 from .jit import kernel
 from .state import BODY, BVX, BVY, BX, BY, PVX, PVY, PX, PY
 
-UNREACHABLE = REACH_MAX_CYCLES + 1  # returned when no cycle up to REACH_MAX_CYCLES works
 BACK_DASH_DISTANCE = 5.0  # m, targets this close and behind may be reached dashing backwards
-MIN_TURN_TOLERANCE = 12.0  # deg, librcsc player_intercept angle buffer
-MAX_TURNS = 3
 
 
 def _dash_distance_table(cycles):
@@ -132,64 +137,127 @@ def predict_player_turn_cycle(body, speed, distance, target_angle, dist_thr, bac
     return turns
 
 
+
+
+
+# --- PlayerIntercept: another player's reach as a player's world model predicts it --------
+BALL_CACHE_CYCLES = 30  # InterceptTable::MAX_CYCLE (intercept_table.cpp:53)
+BALL_CACHE_STOP_SPEED = 0.01  # m/cycle, from the 5th cycle (intercept_table.cpp:358-364)
+BALL_CACHE_MARGIN = 5.0  # m beyond the pitch (intercept_table.cpp:334-339)
+OPPONENT_TURN_MARGIN = 12.0  # deg (player_intercept.cpp:214)
+OPPONENT_FAR_MARGIN = 0.5  # m (player_intercept.cpp:117-120)
+OPPONENT_FINAL_SHRINK = 0.03  # of the opponent's distance from the observer (:358-361)
+KICKABLE_ERROR_RATE = 0.02  # check_player_kickable's distance error rates (world_model.cpp:3567-3572)
+KICKABLE_ERROR_MAX = 0.25  # m
+
+
 @kernel
-def turn_cycles(angle_error, speed):
-    """Turns needed to remove ``angle_error`` degrees when the player moves at ``speed``.
-
-    Each turn rotates at most 180 / (1 + 5 v) degrees, and the speed decays by 0.4 per cycle.
-    """
-    remaining = abs(angle_error)
-    turns = 0
-    while remaining > 0.0 and turns < MAX_TURNS:
-        remaining -= MAX_MOMENT / (1.0 + INERTIA_MOMENT * speed)
-        speed *= PLAYER_DECAY
-        turns += 1
-    return turns
+def ball_cache_size(state, observer_kickable):
+    """Entries of librcsc's ball cache (``InterceptTable::createBallCache``,
+    intercept_table.cpp:325-375): the ball now, then each cycle up to 30, stopping after the
+    cycle the ball leaves the pitch by 5 m or, from the 5th, moves slower than 0.01; only
+    the present ball (twice) when the observer can kick it."""
+    if observer_kickable:
+        return 2
+    bx, by, vx, vy = state[BX], state[BY], state[BVX], state[BVY]
+    size = 1
+    for i in range(1, BALL_CACHE_CYCLES + 1):
+        bx += vx
+        by += vy
+        vx *= BALL_DECAY
+        vy *= BALL_DECAY
+        size += 1
+        if i >= 5 and vx * vx + vy * vy < BALL_CACHE_STOP_SPEED * BALL_CACHE_STOP_SPEED:
+            break
+        if abs(bx) > PITCH_HALF_LENGTH + BALL_CACHE_MARGIN or \
+                abs(by) > PITCH_HALF_WIDTH + BALL_CACHE_MARGIN:
+            break
+    return size
 
 
 @kernel
-def can_reach_point(ix, iy, body, speed, tx, ty, radius, budget):
-    """Whether a player whose inertia position is (ix, iy), body ``body`` degrees and speed
-    ``speed`` m/cycle can get within ``radius`` of (tx, ty) by turning (as needed) and then
-    dashing at full power, in at most ``budget`` cycles. Targets within 5 m behind the body
-    are approached by a backward dash without turning."""
-    dx = tx - ix
-    dy = ty - iy
+def _opponent_control(goalie, x, y):
+    """PlayerIntercept's control area: the catchable reach for a goalie with the ball in a
+    penalty area (|x| > 36, |y| < 20.16), else the kickable area (player_intercept.cpp:108-111)."""
+    if goalie and abs(x) > PENALTY_AREA_X and abs(y) < PENALTY_AREA_HALF_WIDTH:
+        return CATCHABLE_REACH
+    return KICKABLE_AREA
+
+
+@kernel
+def _opponent_turns(px, py, vx, vy, body, cycle, control, tx, ty):
+    """``PlayerIntercept::predictTurnCycle`` (player_intercept.cpp:185-239): at most one
+    turn, needed when the target is off the body by more than max(12 deg, asin(control /
+    distance)) from the inertia point after ``cycle`` cycles (a target within 5 m and behind
+    is faced with the back)."""
+    f = player_travel_factor(cycle)
+    dx, dy = tx - (px + vx * f), ty - (py + vy * f)
     d = math.hypot(dx, dy)
-    if d <= radius:
-        return True
-    if budget <= 0:
-        return False
-    if budget < DASH_TABLE.shape[0] and d - radius > DASH_TABLE[budget]:
-        return False
-    dashes = dash_cycles(d - radius)
-    if dashes > budget:
-        return False
-    error = abs(normalize_deg(direction_deg(dx, dy) - body))
-    tolerance = max(MIN_TURN_TOLERANCE, math.degrees(math.asin(min(1.0, radius / d))))
-    if error <= tolerance or (error > 180.0 - tolerance and d < BACK_DASH_DISTANCE):
-        return True
-    return turn_cycles(error - tolerance, speed) + dashes <= budget
+    margin = 180.0
+    if control < d:
+        margin = math.degrees(math.asin(control / d))
+    margin = max(margin, OPPONENT_TURN_MARGIN)
+    angle = abs(normalize_deg(direction_deg(dx, dy) - body))
+    if d < BACK_DASH_DISTANCE and angle > 90.0:
+        angle = 180.0 - angle
+    return 1 if angle > margin else 0
 
 
 @kernel
-def reach_cycles(state, p, radius, max_cycles):
-    """Smallest n <= ``max_cycles`` at which player block ``p`` can reach the moving ball with
-    control radius ``radius``: the ball's position after n cycles is reachable, from the
-    player's inertia position after n cycles, within n cycles. ``UNREACHABLE`` when none is."""
-    px = state[p + PX]
-    py = state[p + PY]
-    vx = state[p + PVX]
-    vy = state[p + PVY]
+def player_reach_cycle(state, p, goalie, observer):
+    """The cycles player block ``p`` needs to reach the ball as the player at block
+    ``observer`` predicts it: librcsc ``InterceptTable::predictOpponent`` with
+    ``PlayerIntercept::predict`` (intercept_table.cpp:575-640, player_intercept.cpp:55-387),
+    for a player seen this cycle (position count 0: no bonus cycles). 0 when it can kick the
+    ball (with check_player_kickable's error margins); otherwise the first cycle of the ball
+    cache, from the ball line's lateral distance on, whose ball the player reaches after at
+    most one turn and full-power dashes from its inertia point; else the ball's last cached
+    point (``predictFinal``). ``goalie``: the player is a goalie (its catchable reach in a
+    penalty area)."""
+    px, py = state[p + PX], state[p + PY]
+    vx, vy = state[p + PVX], state[p + PVY]
     body = state[p + BODY]
-    speed = math.hypot(vx, vy)
-    if math.hypot(state[BX] - px, state[BY] - py) <= radius:
+    ox, oy = state[observer + PX], state[observer + PY]
+    bx, by, bvx, bvy = state[BX], state[BY], state[BVX], state[BVY]
+    from_observer = math.hypot(px - ox, py - oy)
+    ball_from_observer = math.hypot(bx - ox, by - oy)
+    error = min(KICKABLE_ERROR_MAX, ball_from_observer * KICKABLE_ERROR_RATE) + \
+        min(KICKABLE_ERROR_MAX, from_observer * KICKABLE_ERROR_RATE)
+    if math.hypot(bx - px, by - py) < KICKABLE_AREA + error:
         return 0
-    for n in range(1, max_cycles + 1):
-        ball_f = ball_travel_factor(n)
-        player_f = player_travel_factor(n)
-        if can_reach_point(px + vx * player_f, py + vy * player_f, body, speed,
-                           state[BX] + state[BVX] * ball_f, state[BY] + state[BVY] * ball_f,
-                           radius, n):
-            return n
-    return UNREACHABLE
+    observer_kickable = ball_from_observer <= KICKABLE_AREA
+    size = ball_cache_size(state, observer_kickable)
+    if observer_kickable:  # the cache holds the present ball only
+        bvx, bvy = 0.0, 0.0
+    # the lateral distance from the ball's line (its direction 0 deg when it stands still)
+    ux, uy = 1.0, 0.0
+    speed = math.hypot(state[BVX], state[BVY])
+    if speed > 0.0:
+        ux, uy = state[BVX] / speed, state[BVY] / speed
+    lateral = abs(-(px - bx) * uy + (py - by) * ux)
+    start = int(math.floor(lateral / PLAYER_REAL_SPEED_MAX))
+    for cycle in range(start, size):
+        f = ball_travel_factor(cycle)
+        tx, ty = bx + bvx * f, by + bvy * f
+        control = _opponent_control(goalie, tx, ty)
+        if control + PLAYER_REAL_SPEED_MAX * cycle + OPPONENT_FAR_MARGIN < math.hypot(tx - px, ty - py):
+            continue
+        turns = _opponent_turns(px, py, vx, vy, body, cycle, control, tx, ty)
+        dashes = cycle - turns
+        if dashes < 0:
+            continue
+        g = player_travel_factor(cycle)
+        gap = math.hypot(tx - (px + vx * g), ty - (py + vy * g)) - control
+        if gap < 0.0 or cycles_to_reach_distance(gap) <= dashes:
+            return cycle
+    # predictFinal: the last cached ball
+    f = ball_travel_factor(size - 1)
+    tx, ty = bx + bvx * f, by + bvy * f
+    control = _opponent_control(goalie, tx, ty)
+    turns = _opponent_turns(px, py, vx, vy, body, 100, control, tx, ty)
+    g = player_travel_factor(100)
+    gap = math.hypot(tx - (px + vx * g), ty - (py + vy * g)) - control - \
+        OPPONENT_FINAL_SHRINK * from_observer
+    if gap < 0.0:
+        return size
+    return max(size, turns + max(1, cycles_to_reach_distance(gap)))

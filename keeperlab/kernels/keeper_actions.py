@@ -13,7 +13,6 @@ from ..constants import (
     CATCHABLE_REACH,
     FORMATION_GOALIE_HOME_X,
     FORMATION_GOALIE_HOME_Y,
-    INTERCEPT_MAX_CYCLES,
     KICKABLE_AREA,
     MAX_POWER,
     PENALTY_AREA_HALF_WIDTH,
@@ -21,7 +20,7 @@ from ..constants import (
     PITCH_HALF_LENGTH,
 )
 from . import commands as cmd
-from .intercept import reach_cycles
+from .intercept import player_reach_cycle
 from .jit import kernel
 from .physics import tackle_success_probability
 from .self_intercept import intercept_command, self_reach_cycle
@@ -75,13 +74,14 @@ def keeper_self_min(state):
 
 @kernel
 def keeper_reach_for_opponent(state):
-    """The keeper's reach cycle as an opponent estimates it (``PlayerIntercept``)."""
-    return reach_cycles(state, KEEPER, keeper_control_radius(state), INTERCEPT_MAX_CYCLES)
+    """The keeper's reach cycle as the attacker predicts it (``PlayerIntercept``)."""
+    return player_reach_cycle(state, KEEPER, True, ATTACKER)
 
 
 @kernel
 def attacker_reach(state):
-    return reach_cycles(state, ATTACKER, KICKABLE_AREA, INTERCEPT_MAX_CYCLES)
+    """The attacker's reach cycle as the keeper predicts it (``PlayerIntercept``)."""
+    return player_reach_cycle(state, ATTACKER, False, KEEPER)
 
 
 @kernel

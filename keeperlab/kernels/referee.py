@@ -54,6 +54,7 @@ from .world_model import reset_attacker_belief, reset_beliefs
 
 IN_GAME, GOAL, CAPTURED_BY_DEFENSE, OUT_OF_BOUNDS, OUT_OF_TIME = 0, 1, 2, 3, 4
 OUTCOME_NAMES = ("IN_GAME", "GOAL", "CAPTURED_BY_DEFENSE", "OUT_OF_BOUNDS", "OUT_OF_TIME")
+N_OUTCOMES = len(OUTCOME_NAMES)
 
 _OFFSETS_X = tuple(float(o[0]) for o in OFFENSE_OFFSETS)
 _OFFSETS_Y = tuple(float(o[1]) for o in OFFENSE_OFFSETS)

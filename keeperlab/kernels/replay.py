@@ -10,8 +10,10 @@ from .goalie import agent2d_goalie_command
 from .jit import kernel
 from .keeper_actions import keeper_action_command
 from .physics import advance, apply_command, resolve_collisions
+from .referee import IN_GAME, N_OUTCOMES
 from .state import ATTACKER, KEEPER, STATE_SIZE
-from .trial import BEHAVIOUR_AGENT2D
+from .trial import BEHAVIOUR_AGENT2D, N_PATHS, policy_behaviour, step_cycle
+from .world_model import reset_attacker_belief, reset_beliefs
 
 
 @kernel
@@ -60,3 +62,26 @@ def keeper_commands(states, behaviours):
         else:
             keeper_action_command(state, behaviours[i], commands[i])
     return commands
+
+
+@kernel
+def play_out(states, rules, policy, repeats, world_rng, policy_rng):
+    """Each state played to the trial's end ``repeats`` times by keeperlab's agents (keeper
+    ``policy`` as in :func:`keeperlab.kernels.trial.run_trials`), both players starting
+    from a belief equal to the state. Returns the count of each outcome code per state,
+    shape (n, N_OUTCOMES)."""
+    n = states.shape[0]
+    counts = np.zeros((n, N_OUTCOMES), dtype=np.int64)
+    commands = np.zeros((2, 3))
+    decisions = np.zeros(N_PATHS, dtype=np.int64)
+    for i in range(n):
+        for _ in range(repeats):
+            state = states[i].copy()
+            reset_beliefs(state, True)
+            reset_attacker_belief(state, True)
+            outcome = IN_GAME
+            while outcome == IN_GAME:
+                outcome = step_cycle(state, rules, policy_behaviour(policy, policy_rng),
+                                     world_rng, commands, decisions)
+            counts[i, outcome] += 1
+    return counts

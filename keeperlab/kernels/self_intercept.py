@@ -12,8 +12,10 @@ Candidates are found cycle by cycle along the ball's path (no kicks, no noise) f
 - **more cycles**: the turns needed to face the ball's position then (within max(12.5 deg,
   asin(control - 0.25 / distance)), each turn at most 162 / (1 + 5 v) deg, the noise taken
   off), then full-power dashes; a success ends within control - 0.15 of the ball (cycles
-  2-5, with control - 0.4 preferred) or control - 0.225 (later), or runs past it along the
-  dash line within reach. A back dash is tried when the ball is 100 deg or more off the
+  2-5, with control - 0.4 preferred) or control - 0.2 less the noise terms, at most 0.225
+  (later); or runs past it: in cycles 2-5 within reach of the dash line, later past the ball's
+  point along the dash line whatever the lateral offset (librcsc leaves it out: the turn
+  margin is meant to keep it small). A back dash is tried when the ball is 100 deg or more off the
   body, for a goalie after the opponent's kick up to 15 cycles and within 21 m of its goal,
   for others up to 5 cycles;
 - if nothing is found, the ball's rest point.
@@ -30,6 +32,7 @@ import numpy as np
 
 from ..constants import (
     BALL_DECAY,
+    BALL_RAND,
     CATCHABLE_REACH,
     DASH_POWER_RATE,
     INERTIA_MOMENT,
@@ -43,6 +46,7 @@ from ..constants import (
     PITCH_HALF_WIDTH,
     PLAYER_DECAY,
     PLAYER_RAND,
+    PLAYER_REAL_SPEED_MAX,
     PLAYER_SPEED_MAX,
     RECOVER_DEC_THR,
     STAMINA_MAX,
@@ -72,6 +76,8 @@ BACK_DASH_CYCLES = 5
 SEARCH_AFTER_FIRST = 10  # long steps stop 10 cycles after the first solution
 STAMINA_SAFETY = RECOVER_DEC_THR * STAMINA_MAX + 1.0  # 2401
 TURN_MOMENT = MAX_MOMENT * (1.0 - PLAYER_RAND)  # 162 deg, the noise taken off
+RUN_OVER_NOISE_RATE = 1.0 - PLAYER_RAND * 0.01  # PLAYER_NOISE_RATE (self_intercept_v13.cpp:2216)
+RUN_OVER_MARGIN = 0.1  # m (self_intercept_v13.cpp:2403)
 
 # candidate rows
 I_CYCLE, I_TURNS, I_DASHES, I_POWER, I_DIR, I_BX, I_BY, I_GAP, I_SX, I_SY, I_FINAL = range(11)
@@ -213,12 +219,15 @@ def self_intercept(state, p, goalie, toward_goal, out, first_only=False):
         if abs(bx) > PITCH_HALF_LENGTH + 5.0 or abs(by) > PITCH_HALF_WIDTH + 5.0:
             break
         control = control_radius(bx, by, goalie)
+        if math.hypot(bx - px, by - py) > control + cycle * PLAYER_REAL_SPEED_MAX:
+            continue  # too far ever to reach (self_intercept_v13.cpp:922, 1854)
         pf = (1.0 - PLAYER_DECAY**cycle) / (1.0 - PLAYER_DECAY)
         ix, iy = px + pvx * pf, py + pvy * pf
         d = math.hypot(bx - ix, by - iy)
-        if d > control + cycle * 1.0:
-            continue
-        limit = control - (0.4 if cycle <= SHORT_STEPS else 0.225)
+        long_step = cycle > SHORT_STEPS
+        # canReachAfterDash's noise terms (self_intercept_v13.cpp:2230-2233, 2457-2471)
+        ball_noise = math.hypot(bx - state[BX], by - state[BY]) * BALL_RAND * 0.5
+        limit = control - 0.4
         if d <= control - CONTROL_BUFFER:
             n = _row(out, n, cycle, 0, 0, 0.0, 0.0, bx, by, d, ix, iy)
             first = first or cycle
@@ -258,10 +267,19 @@ def self_intercept(state, p, goalie, toward_goal, out, first_only=False):
             sx, sy = _after_dashes(state, p, turns, cycle - turns, dash_body, power)
             gap = math.hypot(bx - sx, by - sy)
             ux, uy = unit_deg(dash_body if not back else dash_body + 180.0)
-            along = (bx - sx) * ux + (by - sy) * uy
-            across = abs(-(bx - sx) * uy + (by - sy) * ux)
-            passed = along < 0.0 and across < control - CONTROL_BUFFER
-            if gap <= control - CONTROL_BUFFER or (cycle > SHORT_STEPS and gap < limit) or passed:
+            if long_step:
+                # the long step's run-over test is along the dash line only: "it is not
+                # necessary to consider about Y difference" (self_intercept_v13.cpp:2398-2403)
+                travel = (sx - px) * ux + (sy - py) * uy
+                ball_along = (bx - px) * ux + (by - py) * uy
+                passed = travel * RUN_OVER_NOISE_RATE + RUN_OVER_MARGIN > ball_along + ball_noise
+                player_noise = math.hypot(sx - px, sy - py) * PLAYER_RAND * 0.5
+                limit = max(control - 0.225, control - (0.2 + player_noise + ball_noise))
+            else:
+                along = (bx - sx) * ux + (by - sy) * uy
+                across = abs(-(bx - sx) * uy + (by - sy) * ux)
+                passed = along < 0.0 and across < control - CONTROL_BUFFER
+            if gap <= control - CONTROL_BUFFER or (long_step and gap < limit) or passed:
                 if best_turns < 0 or turns < best_turns or (turns == best_turns and gap < best_gap):
                     best_turns, best_gap, best_power, best_sx, best_sy = turns, gap, power, sx, sy
         if best_turns >= 0:
