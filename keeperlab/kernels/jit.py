@@ -5,6 +5,14 @@ embeds the code of every kernel it calls, and every global it reads is frozen at
 time. So the cache lives in a folder named by a fingerprint of all kernel sources, the
 constants and the numba version: any edit to any of them starts a fresh cache. The base
 folder is ``$NUMBA_CACHE_DIR`` when set, else ``~/.cache/keeperlab/numba``.
+
+The folder is keeperlab's alone: numba has no public way to give one library its own cache
+folder (its ``NUMBA_CACHE_DIR``, ``numba.config.CACHE_DIR``, is one setting for every numba
+user in the process; numba issue #9350), so :func:`kernel` gives each keeperlab dispatcher a
+cache whose locator points there, as ``Dispatcher.enable_caching`` would with numba's own
+locators. Importing keeperlab changes no numba setting. This leans on ``numba.core.caching``
+(``FunctionCache``, ``_CacheLocator``, ``_SourceFileBackedLocatorMixin``), unchanged from
+numba 0.59 to 0.68; ``tests/test_process_state.py`` checks where the cache goes.
 """
 
 import hashlib
@@ -12,6 +20,7 @@ import os
 from pathlib import Path
 
 import numba
+from numba.core import caching
 
 _PACKAGE = Path(__file__).resolve().parent.parent
 
@@ -25,13 +34,41 @@ def source_fingerprint():
     return digest.hexdigest()[:16]
 
 
-def _cache_dir():
+def cache_dir():
+    """The folder of keeperlab's compiled kernels (read once, at import)."""
     base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "keeperlab", "numba"
     )
     return os.path.join(base, source_fingerprint())
 
 
-numba.config.CACHE_DIR = _cache_dir()
+CACHE_DIR = cache_dir()
 
-kernel = numba.njit(cache=True)
+
+class _KernelLocator(caching._SourceFileBackedLocatorMixin, caching._CacheLocator):
+    """numba's cache locator for keeperlab's kernels: one subfolder of CACHE_DIR per source
+    folder, as numba's own NUMBA_CACHE_DIR locator lays it out."""
+
+    def __init__(self, py_func, py_file):
+        self._py_file = py_file
+        self._lineno = py_func.__code__.co_firstlineno
+        self._cache_path = os.path.join(CACHE_DIR, self.get_suitable_cache_subpath(py_file))
+
+    def get_cache_path(self):
+        return self._cache_path
+
+
+class _KernelCacheImpl(caching.FunctionCache._impl_class):
+    # numba's own locators stay as the fallback when CACHE_DIR cannot be written
+    _locator_classes = [_KernelLocator, *caching.FunctionCache._impl_class._locator_classes]
+
+
+class _KernelCache(caching.FunctionCache):
+    _impl_class = _KernelCacheImpl
+
+
+def kernel(function):
+    """``numba.njit(function)``, cached in :data:`CACHE_DIR`."""
+    dispatcher = numba.njit(function)
+    dispatcher._cache = _KernelCache(function)  # what Dispatcher.enable_caching does
+    return dispatcher
