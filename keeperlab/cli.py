@@ -287,11 +287,12 @@ def _records(frame):
 
 
 def _render(args):
-    from .figures import episode_gif
+    from .episodes import episode_gif
     from .simulator import KeeperAction, record_trial
 
     states, outcome = record_trial(KeeperAction[args.keeper.upper()], seed=args.seed)
-    path = episode_gif(states, outcome.name, args.out, every=args.every)
+    path = episode_gif(states, outcome.name, args.out, every=args.every,
+                       title=f"{args.keeper} keeper, seed {args.seed}")
     print(f"{outcome.name} after {len(states) - 1} cycles: wrote {path}")
     return 0
 

@@ -89,7 +89,9 @@ class GoalkeeperEnv(gymnasium.Env):
     ## Arguments
     ``rules`` (:class:`~keeperlab.TrialRules`), ``observation`` ("paper" or "hfo"),
     ``decision_interval`` (cycles each action is played, default 1), ``render_mode``
-    (None or "rgb_array").
+    (None or "rgb_array": ``render()`` returns the trial so far as a (800, 640, 3) uint8
+    frame, :func:`keeperlab.episodes.render_frame`: the half field with the trails since the
+    first observation, the cycle and the outcome).
 
     All randomness comes from ``self.np_random``, handed to the kernels at every call. A
     seeded ``reset`` starts a fresh sequence of trials; an unseeded one carries the players'
@@ -124,6 +126,8 @@ class GoalkeeperEnv(gymnasium.Env):
         self._commands = np.zeros((2, 3))
         self._decisions = np.zeros(N_PATHS, dtype=np.int64)
         self._buffer = np.zeros(N_VARIABLES)
+        self._shown = []  # the states since the first observation, when rendering
+        self._outcome = Outcome.IN_GAME.name
 
     def _observe(self):
         if self.observation == "hfo":
@@ -155,7 +159,9 @@ class GoalkeeperEnv(gymnasium.Env):
                 outcome = kt.step_cycle(self._state, self._rules, kt.BEHAVIOUR_NOOP,
                                         self.np_random, self._commands, self._decisions)
             if outcome == IN_GAME:
-                return self._observe(), {"outcome": Outcome.IN_GAME.name}
+                self._outcome = Outcome.IN_GAME.name
+                self._shown = [self._state.copy()] if self.render_mode else []
+                return self._observe(), {"outcome": self._outcome}
             outcome = Outcome.IN_GAME
 
     def step(self, action):
@@ -165,17 +171,20 @@ class GoalkeeperEnv(gymnasium.Env):
         for _ in range(self.decision_interval):
             outcome = kt.step_cycle(self._state, self._rules, int(action), self.np_random,
                                     self._commands, self._decisions)
+            if self.render_mode:
+                self._shown.append(self._state.copy())
             if outcome != IN_GAME:
                 break
         terminated = outcome != IN_GAME
+        self._outcome = Outcome(outcome).name
         return (self._observe(), float(reward(outcome)), terminated, False,
-                {"outcome": Outcome(outcome).name, "cycle": int(self._state[S.CYCLE])})
+                {"outcome": self._outcome, "cycle": int(self._state[S.CYCLE])})
 
     def render(self):
         if self.render_mode == "rgb_array":
-            from .figures import render_frame
+            from .episodes import render_frame
 
-            return render_frame(self._state)
+            return render_frame(self._shown or [self._state], self._outcome, title=ENV_ID)
         return None
 
 

@@ -1,23 +1,26 @@
 """The paper's figures, drawn from study data and from the code itself (so that explanatory
 figures cannot drift from what the simulator does). Every function returns a matplotlib
-Figure; :func:`save_figure` writes it byte-stably as PNG and PDF."""
+Figure; :func:`save_figure` writes it byte-stably as PNG and PDF.
+
+The figures are made outside pyplot, each with its own Agg canvas: drawing one chooses no
+backend and leaves nothing in pyplot's list of open figures, whatever the process uses. A
+notebook displays a returned Figure with IPython's matplotlib integration (``%matplotlib
+inline``, as the notebooks in ``notebooks/`` start).
+"""
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import pandas as pd
+import seaborn as sns
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import FancyBboxPatch, Rectangle
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-import seaborn as sns  # noqa: E402
-from matplotlib.patches import FancyBboxPatch, Rectangle  # noqa: E402
-
-from . import constants as C  # noqa: E402
-from .kernels import goalie as G  # noqa: E402
-from .kernels.observation import VARIABLE_NAMES, X_HIGH, X_LOW, Y_HALF  # noqa: E402
-from .tilecoding import TileCoder  # noqa: E402
+from . import constants as C
+from .kernels import goalie as G
+from .kernels.observation import VARIABLE_NAMES, X_HIGH, X_LOW, Y_HALF
+from .tilecoding import TileCoder
 
 STRATEGY_LABELS = {"agent2d": "Base team (Agent2D)", "random": "Random decision",
                    "sarsa": "Proposed approach (Sarsa)", "move": "Always Move",
@@ -33,8 +36,15 @@ def save_figure(figure, folder, stem):
     pdf = folder / f"{stem}.pdf"
     figure.savefig(png, dpi=150, metadata={"Software": None})
     figure.savefig(pdf, metadata={"CreationDate": None, "Producer": None, "Creator": None})
-    plt.close(figure)
     return [png, pdf]
+
+
+def new_figure(figsize, dpi=None, **subplots):
+    """A Figure of ``figsize`` (inches) on its own Agg canvas, outside pyplot, and its axes
+    (``Figure.subplots(**subplots)``)."""
+    figure = Figure(figsize=figsize, dpi=dpi)
+    FigureCanvasAgg(figure)
+    return figure, figure.subplots(**subplots)
 
 
 def success_boxplot(table, strategies, title):
@@ -42,7 +52,7 @@ def success_boxplot(table, strategies, title):
     data = table[table.strategy.isin(strategies)].copy()
     data["strategy"] = pd.Categorical(data.strategy.map(STRATEGY_LABELS),
                                       [STRATEGY_LABELS[s] for s in strategies])
-    figure, ax = plt.subplots(figsize=(6, 4))
+    figure, ax = new_figure(figsize=(6, 4))
     sns.boxplot(data=data, x="strategy", y="successes", ax=ax, color="#dddddd", width=0.5,
                 fliersize=0)
     sns.swarmplot(data=data, x="strategy", y="successes", ax=ax, size=3.5, color="#444444")
@@ -63,7 +73,7 @@ def training_curve(curves, min_trainings=5):
     summary = pd.DataFrame({"mean": grouped.mean(), "low": grouped.quantile(0.1),
                             "high": grouped.quantile(0.9), "n": grouped.size()}).reset_index()
     summary = summary[summary.n >= min(min_trainings, curves.training.nunique())]
-    figure, ax = plt.subplots(figsize=(7, 4))
+    figure, ax = new_figure(figsize=(7, 4))
     ax.fill_between(summary.episodes, summary.low, summary.high, color="#1f77b4", alpha=0.25,
                     linewidth=0, label="10-90 % of trainings")
     ax.plot(summary.episodes, summary["mean"], color="#1f77b4", label="mean")
@@ -93,7 +103,7 @@ def tile_coding_example():
     and the codes of p = 0.2 and q = 0.3 (computed by the library's tile coder)."""
     coder = TileCoder(variables=1, tilings=2, tiles=4, width=0.25, low=0.0, high=1.0,
                       offsets=[0.0, 0.15])
-    figure, ax = plt.subplots(figsize=(7, 2.8))
+    figure, ax = new_figure(figsize=(7, 2.8))
     _draw_tiles(ax, coder, 0)
     for name, x, colour in (("p", 0.2, "#d62728"), ("q", 0.3, "#1f77b4")):
         code = "".join(map(str, coder.encode([x])))
@@ -110,7 +120,7 @@ def tile_coding_example():
 def paper_tiles(coder=None):
     """Fig 7: the paper's four overlapping tiles of width 0.7 on [-1, 1] (our offsets)."""
     coder = coder or TileCoder.paper()
-    figure, ax = plt.subplots(figsize=(7, 2.8))
+    figure, ax = new_figure(figsize=(7, 2.8))
     _draw_tiles(ax, coder, 0)
     low, width, offsets, *_ = coder.arrays()
     for t, offset in enumerate(offsets[0]):
@@ -143,19 +153,22 @@ def draw_half_field(ax):
     ax.set_ylabel("y (m)")
 
 
-def _positions(state):
+def positions(states):
+    """(states, 3, 2) array of the ball's, keeper's and attacker's (x, y) in metres (global
+    frame), in the order of COLOURS."""
     from .kernels import state as S
 
-    return {"ball": (state[S.BX], state[S.BY]),
-            "keeper": (state[S.KEEPER + S.PX], state[S.KEEPER + S.PY]),
-            "attacker": (state[S.ATTACKER + S.PX], state[S.ATTACKER + S.PY])}
+    states = np.asarray(states, dtype=float).reshape(len(states), -1)
+    columns = {"ball": [S.BX, S.BY], "keeper": [S.KEEPER + S.PX, S.KEEPER + S.PY],
+               "attacker": [S.ATTACKER + S.PX, S.ATTACKER + S.PY]}
+    return np.stack([states[:, columns[name]] for name in COLOURS], axis=1)
 
 
 def state_variables(state):
     """Fig 5: the six state variables (ball, keeper and attacker x, y) on the half field."""
-    figure, ax = plt.subplots(figsize=(6, 6.5))
+    figure, ax = new_figure(figsize=(6, 6.5))
     draw_half_field(ax)
-    for name, (x, y) in _positions(state).items():
+    for name, (x, y) in zip(COLOURS, positions([state])[0], strict=True):
         ax.plot([x, x], [-C.PITCH_HALF_WIDTH - 2, y], color=COLOURS[name], linewidth=0.6,
                 linestyle=":")
         ax.plot([-2, x], [y, y], color=COLOURS[name], linewidth=0.6, linestyle=":")
@@ -171,7 +184,7 @@ def normalisation():
     """Fig 6: HFO's normalisation of x and y to [-1, 1] (the defender's own frame)."""
     from .kernels.observation import normalise_x, normalise_y
 
-    figure, (left, right) = plt.subplots(1, 2, figsize=(9, 3.4))
+    figure, (left, right) = new_figure(nrows=1, ncols=2, figsize=(9, 3.4))
     xs = np.linspace(-5.25, 57.75, 200)
     left.plot(xs, [normalise_x(x) for x in xs])
     left.set_xlabel("global x (m)")
@@ -230,15 +243,15 @@ def flowchart(path_counts):
     (cycles) took it."""
     counts = np.asarray(path_counts)
     edges = {node: (reach, yes) for node, reach, yes in flowchart_edges(counts)}
-    figure, ax = plt.subplots(figsize=(10, 9))
+    figure, ax = new_figure(figsize=(10, 9))
     ax.set_axis_off()
     ax.set_xlim(-0.5, 10.5)
     ax.set_ylim(0, 11)
-    positions = {"A": (3.0, 10.0), "F": (3.0, 8.4), "G": (3.0, 6.8), "H": (3.0, 5.2),
+    centres = {"A": (3.0, 10.0), "F": (3.0, 8.4), "G": (3.0, 6.8), "H": (3.0, 5.2),
                  "shot": (7.0, 8.4), "B": (7.0, 6.8), "C": (7.0, 5.2), "D": (7.0, 3.6),
                  "E": (7.0, 2.0)}
     for node, question, _, outcome in FLOWCHART:
-        x, y = positions[node]
+        x, y = centres[node]
         ax.add_patch(FancyBboxPatch((x - 1.6, y - 0.45), 3.2, 0.9, boxstyle="round,pad=0.05",
                                     facecolor="#fff7e0", edgecolor="black"))
         ax.text(x, y, f"{node}: {question}", ha="center", va="center", fontsize=7.5)
@@ -251,14 +264,14 @@ def flowchart(path_counts):
     chain = (("A", "F"), ("F", "G"), ("G", "H"), ("shot", "B"), ("B", "C"), ("C", "D"),
              ("D", "E"))
     for a, b in chain:
-        (xa, ya), (xb, yb) = positions[a], positions[b]
+        (xa, ya), (xb, yb) = centres[a], centres[b]
         reach, yes = edges[a]
         label = f"yes {yes:,}" if a == "A" else f"no {reach - yes:,}"
         ax.annotate("", (xb, yb + 0.5), (xa, ya - 0.5), arrowprops={"arrowstyle": "->"})
         ax.text(xa + 0.1, (ya + yb) / 2, label, fontsize=7)
     reach_a, yes_a = edges["A"]
-    ax.annotate("", (positions["shot"][0] - 1.6, positions["shot"][1]),
-                (positions["A"][0] + 1.6, positions["A"][1]), arrowprops={"arrowstyle": "->"})
+    ax.annotate("", (centres["shot"][0] - 1.6, centres["shot"][1]),
+                (centres["A"][0] + 1.6, centres["A"][1]), arrowprops={"arrowstyle": "->"})
     ax.text(5.0, 9.4, f"no {reach_a - yes_a:,}", fontsize=7)
     h_reach, h_yes = edges["H"]
     ax.text(3.0, 4.3, f"no {h_reach - h_yes:,} -> chase", ha="center", fontsize=7,
@@ -275,10 +288,9 @@ def flowchart(path_counts):
 
 def trial_snapshot(states, outcome):
     """Fig 2-like: one trial on the half field, the trails of ball, keeper and attacker."""
-    figure, ax = plt.subplots(figsize=(6, 6.5))
+    figure, ax = new_figure(figsize=(6, 6.5))
     draw_half_field(ax)
-    trails = {name: np.array([_positions(s)[name] for s in states]) for name in COLOURS}
-    for name, trail in trails.items():
+    for name, trail in zip(COLOURS, positions(states).transpose(1, 0, 2), strict=True):
         ax.plot(trail[:, 0], trail[:, 1], color=COLOURS[name], linewidth=1, alpha=0.7)
         ax.scatter(*trail[-1], s=80 if name != "ball" else 30, color=COLOURS[name], zorder=3,
                    label=name)
@@ -289,64 +301,13 @@ def trial_snapshot(states, outcome):
     return figure
 
 
-def _draw_trial(ax, states, upto, title):
-    """The half field with the trails of the first ``upto`` states and their positions."""
-    draw_half_field(ax)
-    shown = states[: upto + 1]
-    for name in COLOURS:
-        trail = np.array([_positions(s)[name] for s in shown])
-        ax.plot(trail[:, 0], trail[:, 1], color=COLOURS[name], linewidth=1, alpha=0.6)
-        ax.scatter(*trail[-1], s=60 if name != "ball" else 25, color=COLOURS[name], zorder=3,
-                   label=name)
-    ax.legend(loc="upper left", fontsize=7)
-    ax.set_title(title, fontsize=9)
-
-
-def render_frame(state, dpi=60):
-    """The state drawn on the half field as an RGB array (height, width, 3) of uint8."""
-    figure, ax = plt.subplots(figsize=(5, 5.5), dpi=dpi)
-    _draw_trial(ax, [state], 0, "")
-    figure.tight_layout()
-    figure.canvas.draw()
-    frame = np.asarray(figure.canvas.buffer_rgba())[..., :3].copy()
-    plt.close(figure)
-    return frame
-
-
-def episode_gif(states, outcome, path, every=2, fps=10, dpi=50):
-    """An animated GIF of a trial (every ``every``-th cycle), written atomically."""
-    from matplotlib.animation import FuncAnimation, PillowWriter
-
-    from .store import write_bytes
-
-    path = Path(path)
-    frames = list(range(0, len(states), every))
-    if frames[-1] != len(states) - 1:
-        frames.append(len(states) - 1)
-    figure, ax = plt.subplots(figsize=(5, 5.5), dpi=dpi)
-
-    def draw(k):
-        ax.clear()
-        final = k == len(states) - 1
-        _draw_trial(ax, states, k, f"cycle {k}" + (f": {outcome}" if final else ""))
-
-    animation = FuncAnimation(figure, draw, frames=frames)
-    temporary = path.with_name(f".{path.stem}.tmp.gif")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    animation.save(temporary, writer=PillowWriter(fps=fps))
-    plt.close(figure)
-    data = temporary.read_bytes()
-    temporary.unlink()
-    return write_bytes(path, data)
-
-
 # --- the simulator against the real server (paper/validation.md) --------------------------
 SYSTEM_COLOURS = {"real": "#444444", "simulator": "#d62728"}
 
 
 def validation_rates(outcomes):
     """Success rate with its 95 % interval per keeper, real server beside simulator."""
-    figure, ax = plt.subplots(figsize=(6.5, 3.8))
+    figure, ax = new_figure(figsize=(6.5, 3.8))
     keepers = list(dict.fromkeys(outcomes.keeper))
     width = 0.38
     for k, system in enumerate(("real", "simulator")):
@@ -372,7 +333,7 @@ def validation_rates(outcomes):
 def validation_lengths(trials, bins=np.arange(0, 301, 10)):
     """Trial-length histograms per keeper, real server and simulator overlaid."""
     keepers = list(dict.fromkeys(trials.keeper))
-    figure, axes = plt.subplots(1, len(keepers), figsize=(3 * len(keepers), 3), sharey=True)
+    figure, axes = new_figure(figsize=(3 * len(keepers), 3), ncols=len(keepers), sharey=True)
     for ax, keeper in zip(np.atleast_1d(axes), keepers, strict=True):
         for system in ("real", "simulator"):
             cycles = trials[(trials.keeper == keeper) & (trials.system == system)].cycles
@@ -390,7 +351,7 @@ def validation_residuals(steps):
     """One-step residuals in units of rcssserver's noise bound, per object, against the
     uniform radius the server draws (ordinary steps only)."""
     ordinary = steps[~steps.special]
-    figure, axes = plt.subplots(1, 3, figsize=(9, 2.8), sharey=True)
+    figure, axes = new_figure(nrows=1, ncols=3, figsize=(9, 2.8), sharey=True)
     bins = np.linspace(0, 1.5, 31)
     for ax, name in zip(axes, ("ball", "attacker", "keeper"), strict=True):
         ratio = ordinary[ordinary[f"{name}_bound"] > 1e-3][f"{name}_ratio"]

@@ -16,6 +16,18 @@ def run_python(code, **env):
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
+def test_figures_leave_the_matplotlib_backend_alone(tmp_path):
+    result = run_python(
+        "import json, matplotlib\n"
+        "from keeperlab import figures\n"
+        f"figures.save_figure(figures.tile_coding_example(), {str(tmp_path)!r}, 'fig4')\n"
+        "print(json.dumps({'backend': matplotlib.get_backend(),\n"
+        "                  'pyplot_figures': __import__('matplotlib.pyplot').pyplot.get_fignums()}))",
+        MPLBACKEND="svg")
+    assert result == {"backend": "svg", "pyplot_figures": []}
+    assert (tmp_path / "fig4.png").stat().st_size > 0
+
+
 def test_kernels_cache_in_their_own_folder_and_leave_numbas_setting_alone(tmp_path):
     result = run_python(
         "import json, numba\n"
