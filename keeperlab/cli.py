@@ -62,7 +62,8 @@ def build_parser():
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     tr.add_argument("--seed", type=_non_negative_int, default=0, help="master seed")
-    tr.add_argument("--out", required=True, help="weights file to write (.npz)")
+    tr.add_argument("--out", required=True,
+                    help="weights file to write (.npz; its folder must exist)")
     tr.add_argument("--max-episodes", type=_positive_int, default=Convergence().max_episodes,
                     help="stop after this many episodes even without convergence")
     tr.add_argument("--json", action="store_true", help="print one JSON object")
@@ -106,7 +107,8 @@ def build_parser():
                     help="local worker processes (1: serial)")
     sw.add_argument("--scheduler", default=None,
                     help="address of a Dask distributed scheduler (overrides --workers)")
-    sw.add_argument("--out", default=None, help="also write all rows to this CSV file")
+    sw.add_argument("--out", default=None,
+                    help="also write all rows to this CSV file (its folder must exist)")
     sw.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     sw.add_argument("--json", action="store_true", help="print one JSON object")
     sw.set_defaults(run=_sweep)
@@ -120,7 +122,7 @@ def build_parser():
     ren.add_argument("--keeper", choices=["move", "intercept", "agent2d", "noop"],
                      default="agent2d", help="the keeper's behaviour every cycle")
     ren.add_argument("--seed", type=_non_negative_int, default=0, help="trial seed")
-    ren.add_argument("--out", required=True, help="GIF file to write")
+    ren.add_argument("--out", required=True, help="GIF file to write (its folder must exist)")
     ren.add_argument("--every", type=_positive_int, default=2, help="draw every N-th cycle")
     ren.set_defaults(run=_render)
 
@@ -162,6 +164,16 @@ def build_parser():
     return parser
 
 
+def _output_file(command, option, path):
+    """``path`` if its folder exists: a command that writes one file makes no folders (a
+    typo in the folder would otherwise create a tree), and says so before any work."""
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise SystemExit(f"keeperlab {command}: error: argument {option}: folder {folder} does "
+                         "not exist; create it first")
+    return path
+
+
 def _load_keeper(path):
     try:
         return SarsaKeeper.load(path)
@@ -201,6 +213,7 @@ def _train(args):
     if args.max_episodes < window:
         raise SystemExit(f"keeperlab train: error: argument --max-episodes: must be at least "
                          f"{window}, got {args.max_episodes}")
+    _output_file("train", "--out", args.out)
     convergence = Convergence(max_episodes=args.max_episodes,
                               min_episodes=min(Convergence().min_episodes, args.max_episodes))
     keeper, training = train(seed=args.seed, convergence=convergence)
@@ -254,6 +267,8 @@ def _sweep(args):
         sweep = Sweep(episodes=args.episodes, master_seed=args.seed)
     except ValueError as error:
         raise SystemExit(f"keeperlab sweep: error: {error}") from None
+    if args.out:
+        _output_file("sweep", "--out", args.out)
     owner, executor = _executor(args)
     start = time.perf_counter()
     try:
@@ -290,6 +305,7 @@ def _render(args):
     from .episodes import episode_gif
     from .simulator import KeeperAction, record_trial
 
+    _output_file("render", "--out", args.out)
     states, outcome = record_trial(KeeperAction[args.keeper.upper()], seed=args.seed)
     path = episode_gif(states, outcome.name, args.out, every=args.every,
                        title=f"{args.keeper} keeper, seed {args.seed}")

@@ -166,16 +166,29 @@ class SarsaKeeper:
 
     @classmethod
     def load(cls, path):
-        """Read a keeper written by :meth:`save`."""
+        """Read a keeper written by :meth:`save`; anything else is a ValueError that says so.
+        Never unpickles: a weights file holds only arrays and JSON."""
+        not_a_keeper = (f"weights file {str(path)!r} is not a keeperlab Sarsa keeper (the .npz "
+                        "that SarsaKeeper.save and `keeperlab train` write)")
         try:
-            with np.load(path, allow_pickle=False) as data:
+            data = np.load(path, allow_pickle=False)
+        except FileNotFoundError:
+            raise ValueError(f"weights file {str(path)!r} does not exist") from None
+        except OSError as error:
+            raise ValueError(f"weights file {str(path)!r} cannot be read: "
+                             f"{error.strerror or error}") from None
+        except Exception:  # numpy's errors for what is not .npy/.npz advise unsafe loading
+            raise ValueError(not_a_keeper) from None
+        if not isinstance(data, np.lib.npyio.NpzFile):
+            raise ValueError(not_a_keeper + ": it holds one bare array")
+        try:
+            with data:
                 weights = data["weights"]
                 meta = json.loads(str(data["meta"]))
-            coder = TileCoder(**meta["coder"])
-            params = SarsaParams(**meta["params"])
-        except (OSError, KeyError, ValueError, TypeError) as error:
-            raise ValueError(f"weights file {str(path)!r} is not a keeperlab Sarsa keeper: "
-                             f"{error}") from None
+                coder = TileCoder(**meta["coder"])
+                params = SarsaParams(**meta["params"])
+        except Exception:
+            raise ValueError(not_a_keeper) from None
         return cls(coder=coder, params=params, weights=weights)
 
 

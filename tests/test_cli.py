@@ -1,6 +1,7 @@
 """The command line, as people and our own checks use it."""
 
 import json
+import pickle
 import subprocess
 import sys
 
@@ -81,3 +82,27 @@ def test_bad_sarsa_arguments(args, word):
     run = keeperlab(*args)
     assert run.returncode != 0
     assert word in run.stderr
+
+
+
+@pytest.mark.parametrize("args", [
+    ("render", "--seed", "1"),
+    ("train", "--max-episodes", "10"),
+    ("sweep", "--experiments", "1", "--episodes", "1", "--strategies", "move", "--store", "{tmp}"),
+], ids=lambda args: args[0])
+def test_an_output_file_in_a_missing_folder_is_refused(tmp_path, args):
+    missing = tmp_path / "missing" / "folder" / "out.file"
+    run = keeperlab(*(a.format(tmp=tmp_path / "store") for a in args), "--out", str(missing))
+    assert run.returncode != 0
+    assert "--out" in run.stderr and "does not exist" in run.stderr, run.stderr
+    assert not (tmp_path / "missing").exists() and not (tmp_path / "store").exists()
+
+
+def test_a_pickle_as_weights_is_not_a_keeper_and_gets_no_unsafe_advice(tmp_path):
+    path = tmp_path / "weights.npz"
+    path.write_bytes(pickle.dumps({"weights": [1.0]}))
+    run = keeperlab("simulate", "--keeper", "sarsa", "--weights", str(path))
+    assert run.returncode != 0
+    assert "weights.npz' is not a keeperlab Sarsa keeper" in run.stderr, run.stderr
+    assert "allow_pickle" not in run.stderr and "unsafe" not in run.stderr
+    assert "Traceback" not in run.stderr

@@ -1,6 +1,7 @@
 """Bad input gets a clear error naming the parameter: a table of bad calls across the public
 API and the command line."""
 
+import pickle
 import subprocess
 import sys
 
@@ -81,6 +82,30 @@ def test_unreadable_weight_file_names_the_file(tmp_path):
     np.savez(path, something=np.zeros(3))
     with pytest.raises(ValueError, match="weights.npz"):
         SarsaKeeper.load(path)
+
+
+def _not_keepers(folder):
+    """Files that are not keeperlab keepers, each of a kind numpy reads its own way."""
+    for name, data in {"empty": b"", "text": b"not a keeper", "zip": b"PK\x03\x04broken",
+                       "pickle": pickle.dumps({"weights": [1.0]})}.items():
+        (folder / f"{name}.npz").write_bytes(data)
+    np.savez(folder / "objects.npz", weights=np.array([{}], dtype=object), meta="{}")
+    np.savez(folder / "bad-meta.npz", weights=np.zeros(3), meta="not json")
+    np.save(folder / "bare.npy", np.zeros(3))
+    return sorted(folder.iterdir())
+
+
+def test_a_file_that_is_not_a_keeper_says_so_and_never_advises_unpickling(tmp_path):
+    for path in _not_keepers(tmp_path):
+        with pytest.raises(ValueError) as error:
+            SarsaKeeper.load(path)
+        assert f"{path.name}' is not a keeperlab Sarsa keeper" in str(error.value)
+        assert "allow_pickle" not in str(error.value) and "unsafe" not in str(error.value)
+
+
+def test_a_missing_weights_file_says_so(tmp_path):
+    with pytest.raises(ValueError, match="does not exist"):
+        SarsaKeeper.load(tmp_path / "nowhere.npz")
 
 
 @pytest.mark.parametrize("args,word", [
