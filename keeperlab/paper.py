@@ -340,8 +340,9 @@ def report_markdown(table, high_power_table, trainings, curves=None, real_trials
             lines.append("")
     lines += ["## Figures", ""]
     for stem, caption in FIGURES.items():
-        lines.append(f"- [{caption}](figures/{stem}.png)")
-    lines += ["- Episodes: [a goal](figures/episode-goal.gif), "
+        lines += [f"*{caption}* ([PDF](figures/{stem}.pdf))", "",
+                  f"![{caption}](figures/{stem}.png)", ""]
+    lines += ["Episodes, animated: [a goal](figures/episode-goal.gif), "
               "[a save](figures/episode-save.gif)"]
     lines += ["", "## Choices where the paper is silent", "",
               "- Sarsa(lambda): lambda = 0.9 and epsilon = 0.1 (the HFO Sarsa work the paper "

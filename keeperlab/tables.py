@@ -1,4 +1,10 @@
-"""The paper's tables from study results, in its form, written as Markdown, LaTeX and CSV."""
+"""The paper's tables from study results, in its form, written as Markdown, LaTeX and CSV, and
+shown in notebooks as the same Markdown (no row index).
+
+For reading, p-values print with three significant digits, other floats with four; a long
+text that every row shares (the test's method) leaves its column for a footnote under the
+table, marked on the column it explains. The CSV keeps every column at full precision.
+"""
 
 from pathlib import Path
 
@@ -27,29 +33,65 @@ def hypothesis_table(better, worse, better_name, worse_name, seed=0):
     }]), r
 
 
-def to_markdown(frame):
-    """A small pipe table (no optional dependency)."""
-    columns = [str(c) for c in frame.columns]
-    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
-    for row in frame.itertuples(index=False):
-        lines.append("| " + " | ".join(_cell(v) for v in row) + " |")
-    return "\n".join(lines) + "\n"
+P_VALUES = ("p-value",)  # columns printed with three significant digits
+FOOTNOTES = {"method": "p-value"}  # column -> the column whose header carries its footnote
+MARKS = "¹²³⁴⁵"
 
 
-def _cell(value):
+def layout(frame):
+    """What a printed table shows: its header, its rows as text, and its footnotes. A
+    FOOTNOTES column whose value is the same in every row becomes a numbered footnote."""
+    notes = {}
+    for column, target in FOOTNOTES.items():
+        if column in frame.columns and target in frame.columns and frame[column].nunique() == 1:
+            notes[target] = f"{column}: {frame[column].iloc[0]}"
+            frame = frame.drop(columns=column)
+    marks = dict(zip(notes, MARKS, strict=False))
+    header = [f"{c} {marks[c]}" if c in marks else str(c) for c in frame.columns]
+    rows = [[_cell(v, c) for v, c in zip(row, frame.columns, strict=True)]
+            for row in frame.itertuples(index=False)]
+    return header, rows, [f"{marks[c]} {text}" for c, text in notes.items()]
+
+
+def _cell(value, column=None):
     if isinstance(value, float):
-        return f"{value:.4g}"
+        return f"{value:.3g}" if column in P_VALUES else f"{value:.4g}"
     return str(value)
 
 
+def to_markdown(frame):
+    """A small pipe table (no optional dependency), its footnotes below it."""
+    header, rows, notes = layout(frame)
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(row) + " |" for row in rows]
+    if notes:
+        lines += [""] + [note + "  " for note in notes[:-1]] + notes[-1:]
+    return "\n".join(lines) + "\n"
+
+
+def show(frame):
+    """``frame`` for a notebook to display: its Markdown table (needs IPython)."""
+    from IPython.display import Markdown
+
+    return Markdown(to_markdown(frame))
+
+
 def to_latex(frame, caption):
-    columns = [str(c).replace("%", r"\%") for c in frame.columns]
+    header, rows, notes = layout(frame)
+
+    def tex(text):
+        text = text.replace("%", r"\%").replace("^", r"\textasciicircum{}")
+        for k, mark in enumerate(MARKS, 1):
+            text = text.replace(mark, f"$^{{{k}}}$")
+        return text
+
     lines = [r"\begin{table}[h]", r"\centering", rf"\caption{{{caption}}}",
-             r"\begin{tabular}{" + "l" * len(columns) + "}", r"\hline",
-             " & ".join(columns) + r" \\", r"\hline"]
-    for row in frame.itertuples(index=False):
-        lines.append(" & ".join(_cell(v).replace("%", r"\%") for v in row) + r" \\")
-    lines += [r"\hline", r"\end{tabular}", r"\end{table}"]
+             r"\begin{tabular}{" + "l" * len(header) + "}", r"\hline",
+             " & ".join(map(tex, header)) + r" \\", r"\hline"]
+    lines += [" & ".join(map(tex, row)) + r" \\" for row in rows]
+    lines += [r"\hline", r"\end{tabular}"]
+    lines += [r"\par\footnotesize " + tex(note) for note in notes]
+    lines += [r"\end{table}"]
     return "\n".join(lines) + "\n"
 
 
