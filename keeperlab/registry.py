@@ -61,14 +61,15 @@ ARTEFACTS = (
              outputs=("paper/figures/episode-goal.gif", "paper/figures/episode-save.gif")),
     Artefact("validation", "validation.ipynb",
              "the simulator against the real HFO server: paper/validation.md",
-             full={"trials": 1500, "master_seed": 2026, "reference_dir": ""},
-             smoke={"trials": 30, "master_seed": 2026, "reference_dir": ""},
+             full={"trials": 1500, "master_seed": 2026, "reference_dir": "", "notebook_dir": ""},
+             smoke={"trials": 30, "master_seed": 2026, "reference_dir": "", "notebook_dir": ""},
              outputs=("data/validation/outcomes.csv", "paper/validation.md",
                       "paper/figures/validation-rates.png",
                       "paper/figures/validation-lengths.png",
                       "paper/figures/validation-residuals.png")),
     Artefact("report", "report.ipynb", "the reproduction report paper/README.md",
-             full={"reference_dir": ""}, smoke={"reference_dir": ""},
+             full={"reference_dir": "", "notebook_dir": ""},
+             smoke={"reference_dir": "", "notebook_dir": ""},
              outputs=("paper/README.md",)),
 )
 BY_ID = {a.id: a for a in ARTEFACTS}
@@ -110,12 +111,16 @@ def run(only=None, smoke=False, output_dir=REPOSITORY, overrides=None, progress=
         parameters = dict(artefact.smoke if smoke else artefact.full)
         parameters.update((overrides or {}).get(artefact.id, {}))
         parameters["output_dir"] = str(output_dir)
-        if "reference_dir" in notebook_parameters(artefact) and not parameters.get("reference_dir"):
+        executed = output_dir / "paper" / "notebooks" / artefact.notebook
+        declared = notebook_parameters(artefact)
+        if "reference_dir" in declared and not parameters.get("reference_dir"):
             # absolute: the kernel runs in notebooks/, and an installed keeperlab cannot tell
             # where the checkout is from there
             parameters["reference_dir"] = str(REFERENCE)
+        if "notebook_dir" in declared and not parameters.get("notebook_dir"):
+            # where the executed notebook is read, for the links in what it displays
+            parameters["notebook_dir"] = str(executed.parent)
         check_parameters(artefact, parameters)
-        executed = output_dir / "paper" / "notebooks" / artefact.notebook
         executed.parent.mkdir(parents=True, exist_ok=True)
         papermill.execute_notebook(str(NOTEBOOKS / artefact.notebook), str(executed),
                                    parameters=parameters, cwd=str(NOTEBOOKS),
