@@ -52,7 +52,7 @@ def success_boxplot(table, strategies, title):
     data = table[table.strategy.isin(strategies)].copy()
     data["strategy"] = pd.Categorical(data.strategy.map(STRATEGY_LABELS),
                                       [STRATEGY_LABELS[s] for s in strategies])
-    figure, ax = new_figure(figsize=(6, 4))
+    figure, ax = new_figure(figsize=(max(6.0, 1.8 * len(strategies)), 4))  # labels side by side
     sns.boxplot(data=data, x="strategy", y="successes", ax=ax, color="#dddddd", width=0.5,
                 fliersize=0)
     sns.swarmplot(data=data, x="strategy", y="successes", ax=ax, size=3.5, color="#444444")
