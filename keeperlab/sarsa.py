@@ -26,6 +26,9 @@ from .tilecoding import TileCoder
 
 TRACE_KINDS = {"replacing": ks.REPLACING, "accumulating": ks.ACCUMULATING}
 REPRESENTATIONS = {"tiles": ks.TILES, "table": ks.TABLE}
+DISCOUNTS = {"decision": ks.PER_DECISION, "cycle": ks.PER_CYCLE}
+TRACE_CUTS = {"none": ks.NO_CUT, "watkins": ks.WATKINS}
+REWARDS = {"save_goal": ks.SAVE_GOAL, "hfo_defense": ks.HFO_DEFENSE}
 
 
 @dataclass(frozen=True)
@@ -34,7 +37,7 @@ class SarsaParams:
 
     Arguments:
         alpha: step size (paper: 0.1), divided by the number of active features.
-        gamma: discount per decision (paper: 0.9).
+        gamma: discount (paper: 0.9), per decision or per cycle (``discount``).
         lam: trace decay lambda (not in the paper; 0.9 as the HFO Sarsa work it cites).
         epsilon: exploration rate while training (not in the paper; 0.1, likewise).
         traces: "replacing" or "accumulating".
@@ -42,6 +45,15 @@ class SarsaParams:
         trace_cutoff: traces below this are dropped (HFO's agents: 0.01).
         representation: "tiles" (a weight per tile and action) or "table" (a weight per joint
             tile code of all six variables and action).
+        discount: "decision" (gamma once per decision) or "cycle" (gamma^k for a decision
+            held k cycles, and the rewards inside it discounted per cycle).
+        trace_cut: "none" (traces kept on exploratory actions) or "watkins" (cleared when the
+            next action is not greedy).
+        bias: a feature active in every state, besides the tiles or the table row.
+        reward: terminal rewards, "save_goal" (+1 save, -1 goal: the paper) or "hfo_defense"
+            (HFO's example defense agent: -1 goal, +1 captured or out of bounds, 0 out of
+            time).
+        cycle_cost: reward subtracted every cycle played (0: none).
     """
 
     alpha: float = 0.1
@@ -52,6 +64,11 @@ class SarsaParams:
     decision_interval: int = 1
     trace_cutoff: float = 0.01
     representation: str = "tiles"
+    discount: str = "decision"
+    trace_cut: str = "none"
+    bias: bool = False
+    reward: str = "save_goal"
+    cycle_cost: float = 0.0
 
     def __post_init__(self):
         if isinstance(self.alpha, bool) or not isinstance(self.alpha, (int, float)) or not (
@@ -60,14 +77,16 @@ class SarsaParams:
             raise ValueError(f"alpha must be a number in (0, 1], got {self.alpha!r}")
         for name in ("gamma", "lam", "epsilon", "trace_cutoff"):
             check_unit_interval(name, getattr(self, name))
-        if self.traces not in TRACE_KINDS:
-            raise ValueError(f"traces must be one of {sorted(TRACE_KINDS)}, got {self.traces!r}")
-        if self.representation not in REPRESENTATIONS:
-            raise ValueError(
-                f"representation must be one of {sorted(REPRESENTATIONS)}, "
-                f"got {self.representation!r}"
-            )
+        for name, choices in (("traces", TRACE_KINDS), ("representation", REPRESENTATIONS),
+                              ("discount", DISCOUNTS), ("trace_cut", TRACE_CUTS),
+                              ("reward", REWARDS)):
+            if getattr(self, name) not in choices:
+                raise ValueError(f"{name} must be one of {sorted(choices)}, "
+                                 f"got {getattr(self, name)!r}")
         check_int("decision_interval", self.decision_interval, 1)
+        if not isinstance(self.bias, bool):
+            raise ValueError(f"bias must be True or False, got {self.bias!r}")
+        check_unit_interval("cycle_cost", self.cycle_cost)
 
     def to_array(self, epsilon=None):
         learner = np.zeros(ks.LEARNER_SIZE)
@@ -79,6 +98,11 @@ class SarsaParams:
         learner[ks.INTERVAL] = self.decision_interval
         learner[ks.CUTOFF] = self.trace_cutoff
         learner[ks.REPRESENTATION] = REPRESENTATIONS[self.representation]
+        learner[ks.DISCOUNT] = DISCOUNTS[self.discount]
+        learner[ks.CUT] = TRACE_CUTS[self.trace_cut]
+        learner[ks.BIAS] = 1.0 if self.bias else 0.0
+        learner[ks.REWARD] = REWARDS[self.reward]
+        learner[ks.CYCLE_COST] = self.cycle_cost
         return learner
 
 
@@ -145,10 +169,13 @@ class SarsaKeeper:
             raise ValueError("weights must be finite")
 
     def n_weights_per_action(self):
+        """Tile features or joint-table rows, and the bias feature (last) if any."""
         if self.params.representation == "table":
             self.coder.require_joint_table()
-            return self.coder.n_joint_states
-        return self.coder.n_features
+            size = self.coder.n_joint_states
+        else:
+            size = self.coder.n_features
+        return size + 1 if self.params.bias else size
 
     def kernel_args(self):
         low, width, offsets, ranks, radix = self.coder.arrays()
@@ -221,7 +248,8 @@ def train(seed=0, params=SarsaParams(), coder=None, convergence=Convergence(),
 
 def evaluate(keeper, episodes=50, seed=0, rules=TrialRules(), learn=False, epsilon=0.0):
     """Play ``episodes`` trials with ``keeper``: greedy (``epsilon`` 0) and not learning by
-    default. With ``learn`` the keeper's weights keep changing, in place."""
+    default. With ``learn`` the keeper's weights keep changing, in place. The result's
+    ``actions`` counts the decisions taken per action (MOVE, INTERCEPT)."""
     if not isinstance(keeper, SarsaKeeper):
         raise ValueError(f"keeper must be a SarsaKeeper, got {type(keeper).__name__}")
     check_int("episodes", episodes, 1)
@@ -229,11 +257,11 @@ def evaluate(keeper, episodes=50, seed=0, rules=TrialRules(), learn=False, epsil
     if not isinstance(rules, TrialRules):
         raise ValueError(f"rules must be a TrialRules, got {type(rules).__name__}")
     start = time.perf_counter()
-    outcomes, cycles = ks.sarsa_run(rules.to_array(), *keeper.kernel_args(), keeper.weights,
-                                    keeper.params.to_array(epsilon), int(episodes), bool(learn),
-                                    *generators(seed))
+    outcomes, cycles, actions = ks.sarsa_run(
+        rules.to_array(), *keeper.kernel_args(), keeper.weights, keeper.params.to_array(epsilon),
+        int(episodes), bool(learn), *generators(seed))
     seconds = time.perf_counter() - start
-    return Simulation("sarsa", outcomes, cycles, seconds, np.zeros(0, dtype=np.int64))
+    return Simulation("sarsa", outcomes, cycles, seconds, np.zeros(0, dtype=np.int64), actions)
 
 
 class OnlineSarsa:
@@ -244,6 +272,9 @@ class OnlineSarsa:
         action = learner.start(obs)          # the first decision of an episode
         action = learner.step(0.0, obs)      # reward of the last decision, the next state
         learner.step(1.0, None)              # a terminal state: the episode's last update
+
+    ``step`` takes the cycles the last decision lasted (1 by default) for a per-cycle
+    discount (``SarsaParams.discount``).
 
     ``obs`` are the six normalised variables (:data:`keeperlab.kernels.observation
     .VARIABLE_NAMES`); actions are 0 (MOVE) and 1 (INTERCEPT). The decisions and updates are
@@ -260,7 +291,7 @@ class OnlineSarsa:
         self.rng = rng if rng is not None else np.random.default_rng()
         self._args = keeper.kernel_args()
         self._learner = keeper.params.to_array(epsilon)
-        slots = max(1, self._args[2].size)
+        slots = self._args[2].size + 1  # a slot per variable and tiling, one for the bias
         self._active = np.zeros(slots, dtype=np.int64)
         self._next_active = np.zeros(slots, dtype=np.int64)
         self._traces = ks.new_traces(keeper.weights.size)
@@ -281,15 +312,16 @@ class OnlineSarsa:
             self._active)
         return int(self._action)
 
-    def step(self, reward, obs):
-        """The last decision earned ``reward`` and led to ``obs`` (None: a terminal state).
-        Returns the next action, or None at a terminal state."""
+    def step(self, reward, obs, cycles=1):
+        """The last decision lasted ``cycles`` cycles, earned ``reward`` and led to ``obs``
+        (None: a terminal state). Returns the next action, or None at a terminal state."""
         if self._action is None:
             raise RuntimeError("call start() at the beginning of an episode")
+        check_int("cycles", cycles, 1)
         terminal = obs is None
         seen = np.zeros(6) if terminal else self._observation(obs)
         action, self._m = ks.next_decision(
-            seen, float(reward), terminal, *self._args, self.keeper.weights, self._learner,
+            seen, float(reward), int(cycles), terminal, *self._args, self.keeper.weights, self._learner,
             self.learn, self.rng, self._traces, self._action, self._active, self._m,
             self._next_active)
         self._action = None if terminal else int(action)

@@ -95,6 +95,7 @@ class Simulation:
     cycles: np.ndarray
     seconds: float  # wall time of the simulation alone
     decisions: np.ndarray  # Agent2D flowchart paths taken, by PATH_* code (agent2d keeper)
+    actions: np.ndarray = None  # decisions per action (MOVE, INTERCEPT) of a Sarsa keeper
 
     @property
     def episodes(self):

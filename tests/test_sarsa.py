@@ -4,7 +4,7 @@ on a toy task, training and evaluation plumbing, and the keeper file."""
 import numpy as np
 import pytest
 
-from keeperlab import Convergence, SarsaKeeper, SarsaParams, TileCoder, evaluate, train
+from keeperlab import Convergence, SarsaKeeper, SarsaParams, TileCoder, TrialRules, evaluate, train
 from keeperlab.kernels import sarsa as ks
 
 
@@ -26,7 +26,7 @@ def run_chain(kind, visits):
         active = np.array([s], dtype=np.int64)
         next_q = 0.0 if terminal else weights[0, states[k + 1]]
         ks.learn_step(weights, traces, 0, active, 1, 1.0 if terminal else 0.0, terminal, next_q,
-                      params)
+                      params, 0.9)
     return weights
 
 
@@ -52,7 +52,7 @@ def test_step_size_is_divided_by_active_features():
     weights = np.zeros((2, 4))
     traces = ks.new_traces(weights.size)
     active = np.array([0, 3], dtype=np.int64)
-    ks.learn_step(weights, traces, 1, active, 2, -1.0, True, 0.0, learner(ks.REPLACING))
+    ks.learn_step(weights, traces, 1, active, 2, -1.0, True, 0.0, learner(ks.REPLACING), 0.9)
     assert weights[1].tolist() == [-0.25, 0.0, 0.0, -0.25]
 
 
@@ -78,7 +78,7 @@ def test_learns_the_better_action_on_a_toy_task():
         ks.clear_traces(traces[0], traces[1], traces[3])
         action = ks.epsilon_greedy(weights, active, 1, 0.2, rng)
         ks.learn_step(weights, traces, action, active, 1, 1.0 if action == 1 else -1.0, True,
-                      0.0, params)
+                      0.0, params, 0.9)
     assert ks.epsilon_greedy(weights, active, 1, 0.0, rng) == 1
     assert weights[1, 0] > 0.5 > -0.5 > weights[0, 0]
 
@@ -126,7 +126,9 @@ def test_unconverged_training_says_so():
 
 @pytest.mark.parametrize("bad", [dict(alpha=0.0), dict(alpha=2.0), dict(gamma=1.5),
                                  dict(lam=-0.1), dict(epsilon=1.1), dict(traces="dutch"),
-                                 dict(decision_interval=0), dict(representation="net")])
+                                 dict(decision_interval=0), dict(representation="net"),
+                                 dict(discount="trial"), dict(trace_cut="peng"),
+                                 dict(bias=1), dict(reward="shaped"), dict(cycle_cost=-0.1)])
 def test_bad_params_name_the_parameter(bad):
     with pytest.raises(ValueError, match=next(iter(bad))):
         SarsaParams(**bad)
@@ -156,3 +158,79 @@ def test_features_are_exactly_the_active_tiles(slots):
         assert sorted(out[:m].tolist()) == sorted(coder.active(obs).tolist())
         m = ks.features(obs, low, width, offsets, 1, ranks, radix, ks.TABLE, out)
         assert m == 1 and out[0] == coder.joint_index(obs)
+
+
+def test_a_decision_is_discounted_per_decision_or_per_cycle():
+    per_decision = SarsaParams(gamma=0.9).to_array()
+    per_cycle = SarsaParams(gamma=0.9, discount="cycle").to_array()
+    assert ks.decision_discount(per_decision, 3) == 0.9
+    assert ks.decision_discount(per_cycle, 3) == pytest.approx(0.729)
+    assert ks.decision_discount(per_cycle, 1) == 0.9
+
+
+def test_hfo_defense_reward_gives_nothing_for_out_of_time():
+    assert [ks.terminal_reward(o, ks.HFO_DEFENSE) for o in range(5)] == [0.0, -1.0, 1.0, 1.0,
+                                                                          0.0]
+    assert [ks.terminal_reward(o, ks.SAVE_GOAL) for o in range(5)] == [ks.reward(o)
+                                                                       for o in range(5)]
+
+
+def _next_decision(cut, weights, rng):
+    """One learning decision from a state with feature 0 after (S, A=1), epsilon 1."""
+    coder = TileCoder(variables=1, tilings=1, tiles=1, width=2.0)
+    low, width, offsets, ranks, radix = coder.arrays()
+    learner = SarsaParams(epsilon=1.0, trace_cut=cut).to_array()
+    traces = ks.new_traces(weights.size)
+    active = np.zeros(2, dtype=np.int64)
+    next_active = np.zeros(2, dtype=np.int64)
+    action, _ = ks.next_decision(np.zeros(6), 0.0, 1, False, low, width, offsets, 1, ranks,
+                                 radix, weights, learner, True, rng, traces, 1, active, 1,
+                                 next_active)
+    return action, traces[3][0]
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_watkins_cut_clears_traces_after_an_exploratory_action(seed):
+    weights = np.array([[1.0], [0.0]])  # MOVE (0) greedy
+    action, live = _next_decision("watkins", weights.copy(), np.random.default_rng(seed))
+    assert live == (1 if action == 0 else 0)
+    action_kept, live_kept = _next_decision("none", weights.copy(), np.random.default_rng(seed))
+    assert action_kept == action and live_kept == 1
+
+
+def test_bias_feature_is_the_last_weight_and_always_active():
+    keeper = SarsaKeeper(params=SarsaParams(bias=True))
+    assert keeper.weights.shape == (2, TileCoder.paper().n_features + 1)
+    low, width, offsets, ranks, radix = keeper.coder.arrays()
+    out = np.zeros(offsets.size + 1, dtype=np.int64)
+    obs = np.full(6, 0.1)
+    m = ks.state_features(obs, low, width, offsets, 1, ranks, radix,
+                          keeper.params.to_array(), keeper.weights.shape[1], out)
+    assert m == keeper.coder.active(obs).size + 1 and out[m - 1] == keeper.weights.shape[1] - 1
+    trained, _ = train(seed=2, params=keeper.params,
+                       convergence=Convergence(max_episodes=30, min_episodes=30))
+    assert trained.weights[:, -1].any()
+
+
+def test_one_cycle_decisions_are_the_same_for_both_discounts():
+    conv = Convergence(max_episodes=40, min_episodes=40)
+    a, _ = train(seed=4, params=SarsaParams(), convergence=conv)
+    b, _ = train(seed=4, params=SarsaParams(discount="cycle"), convergence=conv)
+    np.testing.assert_array_equal(a.weights, b.weights)
+
+
+def test_held_actions_take_fewer_decisions_and_are_counted():
+    keeper = SarsaKeeper(params=SarsaParams(decision_interval=10))
+    result = evaluate(keeper, 20, seed=3, epsilon=1.0)
+    decisions = result.actions.sum()
+    played = (result.cycles - TrialRules().agent_start_noops).sum()  # less HFO NOOP steps
+    assert played / 10 <= decisions < played / 10 + result.episodes
+    assert 0.3 < result.actions[0] / decisions < 0.7
+
+
+def test_a_cycle_cost_changes_learning():
+    conv = Convergence(max_episodes=30, min_episodes=30)
+    a, _ = train(seed=4, params=SarsaParams(), convergence=conv)
+    b, _ = train(seed=4, params=SarsaParams(cycle_cost=0.01), convergence=conv)
+    assert not np.array_equal(a.weights, b.weights)
+    assert b.weights.sum() < a.weights.sum()

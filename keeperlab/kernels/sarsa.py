@@ -3,16 +3,22 @@ binary features and linear function approximation"), playing the keeper's MOVE /
 choice on the simulator, episode after episode, entirely in numba.
 
 Q(s, a) = sum of w[a, i] over the active features i of s: the tile features of the six
-normalised variables, or one row of a table indexed by their joint tile code. Per decision:
+normalised variables, or one row of a table indexed by their joint tile code, and optionally a
+bias feature active in every state. Per decision:
 
     z[F(S), A] += 1 (accumulating) or = 1 (replacing)
     delta = R - Q(S, A)
     terminal: w += (alpha / m) delta z, end of the episode
     A' = epsilon-greedy(S'), ties broken at random
-    delta += gamma Q(S', A');  w += (alpha / m) delta z;  z *= gamma lambda
+    delta += g Q(S', A');  w += (alpha / m) delta z;  z *= g lambda
+    Watkins cut (optional): z = 0 when A' is not greedy
 
-with m the number of active features (HFO's example agents divide alpha by the tilings).
-Traces are kept sparse: those under ``trace_cutoff`` are dropped, as HFO's agents do.
+with m the number of active features (HFO's example agents divide alpha by the tilings). A
+decision holds its action for ``decision_interval`` cycles (fewer when the trial ends); its
+discount g is gamma per decision, or gamma^k per cycle for a decision that lasted k cycles,
+and its reward R sums the cycles' rewards (each discounted by gamma^j per cycle in the latter
+case): the terminal reward of the trial's outcome and, optionally, a cost per cycle. Traces
+are kept sparse: those under ``trace_cutoff`` are dropped, as HFO's agents do.
 """
 
 import numpy as np
@@ -22,17 +28,21 @@ from .jit import kernel
 from .observation import N_VARIABLES, observe
 from .params import PERCEPTION, PERCEPTION_FULL, PERCEPTION_QUANTISED
 from .perception import perceive
-from .referee import GOAL, IN_GAME, reset_field
+from .referee import GOAL, IN_GAME, OUT_OF_TIME, reset_field
 from .state import CYCLE, KEEPER
 from .tiles import active_tiles, joint_index
 from .trial import BEHAVIOUR_NOOP, in_agent_start, new_state, step_cycle
 from .world_model import believed_state
 
 # learner vector layout
-ALPHA, GAMMA, LAMBDA, EPSILON, TRACES, INTERVAL, CUTOFF, REPRESENTATION = range(8)
-LEARNER_SIZE = 8
+(ALPHA, GAMMA, LAMBDA, EPSILON, TRACES, INTERVAL, CUTOFF, REPRESENTATION, DISCOUNT, CUT, BIAS,
+ REWARD, CYCLE_COST) = range(13)
+LEARNER_SIZE = 13
 REPLACING, ACCUMULATING = 0, 1
 TILES, TABLE = 0, 1
+PER_DECISION, PER_CYCLE = 0, 1  # what gamma discounts
+NO_CUT, WATKINS = 0, 1  # traces on an exploratory action: kept, or cleared
+SAVE_GOAL, HFO_DEFENSE = 0, 1  # terminal rewards (see terminal_reward)
 N_ACTIONS = 2
 TIE_TOLERANCE = 1e-12
 
@@ -50,6 +60,19 @@ def features(obs, low, width, offsets, tiles, ranks, radix, representation, out)
             out[count] = out[k]
             count += 1
     return count
+
+
+@kernel
+def state_features(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
+                   learner, n_features, out):
+    """The features of a state for the learner: :func:`features`, then the bias feature (the
+    last of the ``n_features`` per action) when ``learner[BIAS]``; returns how many."""
+    m = features(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
+                 int(learner[REPRESENTATION]), out)
+    if learner[BIAS] > 0.0:
+        out[m] = n_features - 1
+        m += 1
+    return m
 
 
 @kernel
@@ -90,11 +113,37 @@ def epsilon_greedy(weights, active, count, epsilon, rng):
 
 
 @kernel
+def is_greedy(weights, active, count, action):
+    """Whether ``action`` has the highest value in the state (ties within TIE_TOLERANCE)."""
+    return q_value(weights, action, active, count) >= q_value(
+        weights, 1 - action, active, count) - TIE_TOLERANCE
+
+
+@kernel
 def reward(outcome):
     """+1 for a save (captured, out of bounds, out of time), -1 for a goal, 0 in play."""
     if outcome == IN_GAME:
         return 0.0
     return -1.0 if outcome == GOAL else 1.0
+
+
+@kernel
+def terminal_reward(outcome, kind):
+    """The reward of a cycle's outcome: :func:`reward` (SAVE_GOAL), or HFO_DEFENSE, the reward
+    of HFO's example defense agent (LARG/HFO example/sarsa_defense/
+    high_level_sarsa_defense_agent.cpp, getReward): -1 for a goal, +1 for a capture or the
+    ball out of bounds, 0 otherwise (out of time included)."""
+    if kind == HFO_DEFENSE and outcome == OUT_OF_TIME:
+        return 0.0
+    return reward(outcome)
+
+
+@kernel
+def decision_discount(learner, cycles):
+    """The discount g of a decision that lasted ``cycles`` cycles: gamma, or gamma^cycles."""
+    if learner[DISCOUNT] == PER_CYCLE:
+        return learner[GAMMA] ** cycles
+    return learner[GAMMA]
 
 
 @kernel
@@ -155,31 +204,40 @@ def decay_traces(slot, pair, value, count, factor, cutoff):
 
 
 @kernel
-def learn_step(weights, traces, action, active, m, r, terminal, next_q, learner):
+def learn_step(weights, traces, action, active, m, r, terminal, next_q, learner, discount):
     """One Sarsa(lambda) update for the pair (S, A) with features ``active[:m]``, reward
-    ``r`` and, unless ``terminal``, the next pair's value ``next_q`` = Q(S', A')."""
+    ``r`` and, unless ``terminal``, the next pair's value ``next_q`` = Q(S', A') discounted
+    by ``discount`` (:func:`decision_discount`)."""
     slot, pair, value, count = traces
     n_features = weights.shape[1]
     mark_traces(slot, pair, value, count, action, active, m, n_features, int(learner[TRACES]))
     delta = r - q_value(weights, action, active, m)
     if not terminal:
-        delta += learner[GAMMA] * next_q
+        delta += discount * next_q
     # alpha / m, the step per active feature; a state no tiling covers (m = 0) still updates
     # the traces of the states before it, with the plain alpha
     apply_traces(weights.reshape(-1), pair, value, count, learner[ALPHA] / max(m, 1) * delta)
     if not terminal:
-        decay_traces(slot, pair, value, count, learner[GAMMA] * learner[LAMBDA], learner[CUTOFF])
+        decay_traces(slot, pair, value, count, discount * learner[LAMBDA], learner[CUTOFF])
 
 
 @kernel
-def play_decision(state, rules, action, interval, world_rng, commands, decisions):
-    """Play ``action`` for up to ``interval`` cycles; returns the outcome."""
+def play_decision(state, rules, action, learner, world_rng, commands, decisions):
+    """Play ``action`` for up to ``learner[INTERVAL]`` cycles; returns (outcome, cycles played,
+    the decision's reward R)."""
     outcome = IN_GAME
-    for _ in range(interval):
+    total = 0.0
+    weight = 1.0  # gamma^j for the j-th cycle with a per-cycle discount, else 1
+    played = 0
+    for _ in range(int(learner[INTERVAL])):
         outcome = step_cycle(state, rules, action, world_rng, commands, decisions)
+        played += 1
+        total += weight * (terminal_reward(outcome, int(learner[REWARD])) - learner[CYCLE_COST])
         if outcome != IN_GAME:
             break
-    return outcome
+        if learner[DISCOUNT] == PER_CYCLE:
+            weight *= learner[GAMMA]
+    return outcome, played, total
 
 
 @kernel
@@ -187,30 +245,36 @@ def first_decision(obs, coder_low, coder_width, coder_offsets, coder_tiles, rank
                    weights, learner, policy_rng, active):
     """The first decision of an episode from observation ``obs``: its features go into
     ``active``; returns (action, number of active features)."""
-    m = features(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
-                 int(learner[REPRESENTATION]), active)
+    m = state_features(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
+                       learner, weights.shape[1], active)
     return epsilon_greedy(weights, active, m, learner[EPSILON], policy_rng), m
 
 
 @kernel
-def next_decision(obs, r, terminal, coder_low, coder_width, coder_offsets, coder_tiles, ranks,
-                  radix, weights, learner, learn, policy_rng, traces, action, active, m,
+def next_decision(obs, r, cycles, terminal, coder_low, coder_width, coder_offsets, coder_tiles,
+                  ranks, radix, weights, learner, learn, policy_rng, traces, action, active, m,
                   next_active):
-    """The decision (S, A), features ``active[:m]``, earned ``r`` and led to S' (observed as
-    ``obs`` unless ``terminal``): choose A' epsilon-greedily, update (when ``learn``), and move
-    the features of S' into ``active``. Returns (A', m'); both 0 at a terminal state.
+    """The decision (S, A), features ``active[:m]``, lasted ``cycles`` cycles, earned ``r``
+    and led to S' (observed as ``obs`` unless ``terminal``): choose A' epsilon-greedily,
+    update (when ``learn``), and move the features of S' into ``active``. Returns (A', m');
+    both 0 at a terminal state.
 
     Both the simulator's episodes and keeperlab's learner on the real HFO server
     (:mod:`keeperlab.reference.agent`) take their decisions through this kernel."""
     m_next = 0
     next_action = 0
     if not terminal:
-        m_next = features(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
-                          int(learner[REPRESENTATION]), next_active)
+        m_next = state_features(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks,
+                                radix, learner, weights.shape[1], next_active)
         next_action = epsilon_greedy(weights, next_active, m_next, learner[EPSILON], policy_rng)
+    explored = (learner[CUT] == WATKINS and not terminal
+                and not is_greedy(weights, next_active, m_next, next_action))
     if learn:
         next_q = 0.0 if terminal else q_value(weights, next_action, next_active, m_next)
-        learn_step(weights, traces, action, active, m, r, terminal, next_q, learner)
+        learn_step(weights, traces, action, active, m, r, terminal, next_q, learner,
+                   decision_discount(learner, cycles))
+        if explored:
+            clear_traces(traces[0], traces[1], traces[3])
     for k in range(m_next):
         active[k] = next_active[k]
     return next_action, m_next
@@ -219,10 +283,10 @@ def next_decision(obs, r, terminal, coder_low, coder_width, coder_offsets, coder
 @kernel
 def sarsa_episode(state, rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks,
                   radix, weights, learner, learn, placement_rng, world_rng, policy_rng,
-                  commands, decisions, traces, obs, active, next_active):
-    """One trial with the Sarsa keeper (learning when ``learn``); returns (outcome, cycles)."""
+                  commands, decisions, traces, obs, active, next_active, actions):
+    """One trial with the Sarsa keeper (learning when ``learn``), counting its decisions per
+    action into ``actions``; returns (outcome, cycles)."""
     clear_traces(traces[0], traces[1], traces[3])
-    interval = int(learner[INTERVAL])
     reset_field(state, rules, placement_rng)
     outcome = IN_GAME
     # HFO's NOOP steps: the agent's first decision comes after the start cycles
@@ -234,11 +298,13 @@ def sarsa_episode(state, rules, coder_low, coder_width, coder_offsets, coder_til
     action, m = first_decision(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks,
                                radix, weights, learner, policy_rng, active)
     while outcome == IN_GAME:
-        outcome = play_decision(state, rules, action, interval, world_rng, commands, decisions)
+        actions[action] += 1
+        outcome, played, r = play_decision(state, rules, action, learner, world_rng, commands,
+                                           decisions)
         terminal = outcome != IN_GAME
         if not terminal:
             keeper_observation(state, rules, obs)
-        action, m = next_decision(obs, reward(outcome), terminal, coder_low, coder_width,
+        action, m = next_decision(obs, r, played, terminal, coder_low, coder_width,
                                   coder_offsets, coder_tiles, ranks, radix, weights, learner,
                                   learn, policy_rng, traces, action, active, m, next_active)
     return outcome, int(state[CYCLE])
@@ -246,29 +312,31 @@ def sarsa_episode(state, rules, coder_low, coder_width, coder_offsets, coder_til
 
 @kernel
 def _scratch(weights, coder_offsets):
-    """Buffers of a run: state, commands, flowchart counts, traces, observation, and the
-    active features of S and S' (one slot per variable and tiling)."""
-    slots = max(1, coder_offsets.size)
+    """Buffers of a run: state, commands, flowchart counts, traces, observation, the active
+    features of S and S' (one slot per variable and tiling, and one for the bias), and the
+    decisions per action."""
+    slots = coder_offsets.size + 1
     return (new_state(), np.zeros((2, 3)), np.zeros(N_PATHS, dtype=np.int64),
             new_traces(weights.size), np.zeros(N_VARIABLES), np.zeros(slots, dtype=np.int64),
-            np.zeros(slots, dtype=np.int64))
+            np.zeros(slots, dtype=np.int64), np.zeros(N_ACTIONS, dtype=np.int64))
 
 
 @kernel
 def sarsa_run(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix, weights,
               learner, episodes, learn, placement_rng, world_rng, policy_rng):
     """``episodes`` consecutive trials of the Sarsa keeper (``weights`` updated in place when
-    ``learn``); returns outcomes and trial lengths."""
-    state, commands, decisions, traces, obs, active, next_active = _scratch(weights,
-                                                                           coder_offsets)
+    ``learn``); returns outcomes, trial lengths and the decisions per action (MOVE,
+    INTERCEPT)."""
+    state, commands, decisions, traces, obs, active, next_active, actions = _scratch(
+        weights, coder_offsets)
     outcomes = np.zeros(episodes, dtype=np.int64)
     cycles = np.zeros(episodes, dtype=np.int64)
     for e in range(episodes):
         outcomes[e], cycles[e] = sarsa_episode(
             state, rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
             weights, learner, learn, placement_rng, world_rng, policy_rng, commands, decisions,
-            traces, obs, active, next_active)
-    return outcomes, cycles
+            traces, obs, active, next_active, actions)
+    return outcomes, cycles, actions
 
 
 @kernel
@@ -279,8 +347,8 @@ def sarsa_train(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks
     appended to the curve; the run has converged once the cumulative mean of the curve moved
     by less than ``tolerance`` at each of the last ``patience`` windows and at least
     ``min_episodes`` were played. Returns (outcomes, cycles, curve, episodes, converged)."""
-    state, commands, decisions, traces, obs, active, next_active = _scratch(weights,
-                                                                           coder_offsets)
+    state, commands, decisions, traces, obs, active, next_active, actions = _scratch(
+        weights, coder_offsets)
     outcomes = np.zeros(max_episodes, dtype=np.int64)
     cycles = np.zeros(max_episodes, dtype=np.int64)
     curve = np.zeros(max_episodes // window)
@@ -293,7 +361,7 @@ def sarsa_train(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks
         outcomes[e], cycles[e] = sarsa_episode(
             state, rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
             weights, learner, True, placement_rng, world_rng, policy_rng, commands, decisions,
-            traces, obs, active, next_active)
+            traces, obs, active, next_active, actions)
         played = e + 1
         if outcomes[e] != GOAL:
             saves += 1
