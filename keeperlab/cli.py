@@ -33,6 +33,8 @@ def _integer_type(minimum):
 
 _positive_int = _integer_type(1)
 _non_negative_int = _integer_type(0)
+SWEEP_AXES = {"alpha": float, "gamma": float, "lam": float, "epsilon": float, "width": float,
+              "tilings": int}  # the sweep axes the command line takes
 
 
 def build_parser():
@@ -96,8 +98,7 @@ def build_parser():
                     help="seed indices 0..N-1 per strategy and setting")
     sw.add_argument("--episodes", type=_positive_int, default=50, help="trials per experiment")
     sw.add_argument("--seed", type=_non_negative_int, default=0, help="master seed")
-    for axis, kind in (("alpha", float), ("gamma", float), ("lam", float), ("epsilon", float),
-                       ("width", float), ("tilings", int)):
+    for axis, kind in SWEEP_AXES.items():
         sw.add_argument(f"--{axis}", type=kind, nargs="+", default=None,
                         help=f"values of the Sarsa {axis} to sweep (sarsa only)")
     sw.add_argument("--store", default="data/sweeps/default",
@@ -246,9 +247,9 @@ def _executor(args):
 
 def _sweep(args):
     from .store import write_csv
-    from .sweep import AXES, Sweep, grid, run_sweep
+    from .sweep import Sweep, grid, run_sweep
 
-    axes = {a: getattr(args, a) for a in AXES if getattr(args, a) is not None}
+    axes = {a: getattr(args, a) for a in SWEEP_AXES if getattr(args, a) is not None}
     try:
         points = grid(args.strategies, args.experiments, **axes)
         sweep = Sweep(episodes=args.episodes, master_seed=args.seed)
@@ -267,7 +268,7 @@ def _sweep(args):
     seconds = time.perf_counter() - start
     if args.out:
         write_csv(args.out, result.table)
-    groups = ["strategy"] + [a for a in AXES if a in result.table.columns]
+    groups = ["strategy"] + [a for a in SWEEP_AXES if a in result.table.columns]
     summary = result.table.groupby(groups, dropna=False).success_rate.agg(["mean", "std", "count"])
     if args.json:
         print(json.dumps({"points": len(points), "computed": result.computed,

@@ -7,18 +7,20 @@ seed and the point's ``seed`` index alone (as in :mod:`keeperlab.experiments`), 
 bit-identical whichever executor runs them, with however many workers, in any order.
 
 The store keeps one JSON file per finished point, named by a hash of the point, the sweep's
-settings and the code version, written atomically as soon as the point finishes. A rerun
-skips the points already there; a file that cannot be read, or whose recorded key does not
-match its name (another version's or another sweep's), is reported and never reused.
+settings and the code (:func:`code_fingerprint`), written atomically as soon as the point
+finishes. A rerun skips the points already there, so a changed simulator or learner recomputes
+every point; a file that cannot be read, or whose recorded key does not match its name, is
+reported and never reused.
 """
 
 import hashlib
 import itertools
 import json
 from concurrent.futures import Executor, as_completed
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from . import __version__
@@ -31,14 +33,34 @@ from .experiments import (
 )
 from .kernels.jit import source_fingerprint
 from .rules import TrialRules
-from .sarsa import Convergence, SarsaParams, evaluate, train
+from .sarsa import Convergence, SarsaKeeper, SarsaParams, evaluate, train
 from .simulator import KEEPERS, simulate
 from .store import write_text
-from .tilecoding import TileCoder
+from .tilecoding import TileCoder, paper_offsets
 
-LEARNER_AXES = ("alpha", "gamma", "lam", "epsilon")
-CODER_AXES = ("width", "tilings")
-AXES = LEARNER_AXES + CODER_AXES
+LEARNER_AXES = tuple(f.name for f in fields(SarsaParams))
+CODER_AXES = ("width", "tilings", "offsets")
+SCORINGS = ("greedy", "epsilon", "learning")
+AXES = LEARNER_AXES + CODER_AXES + ("scoring",)
+HELD_RANDOM_AXES = ("decision_interval",)  # the random keeper holding its choice
+# the Python modules between a point's settings and its numbers (the kernels and constants
+# are in source_fingerprint)
+CODE_MODULES = ("sarsa.py", "tilecoding.py", "simulator.py", "rules.py", "experiments.py",
+                "sweep.py")
+
+
+def code_fingerprint():
+    """Hash of the kernels, the constants, numba's version (``source_fingerprint``) and
+    :data:`CODE_MODULES`: what decides a point's numbers besides its settings."""
+    digest = hashlib.sha256(source_fingerprint().encode())
+    package = Path(__file__).resolve().parent
+    for name in CODE_MODULES:
+        digest.update(name.encode())
+        digest.update((package / name).read_bytes())
+    return digest.hexdigest()[:16]
+
+
+CODE_FINGERPRINT = code_fingerprint()  # of the code this process runs, read once
 
 
 class StoreError(ValueError):
@@ -72,17 +94,18 @@ class Sweep:
                       master_seed=self.master_seed)  # validates episodes and master_seed
 
     def key(self, point):
-        """The store key of a point: its fields, the sweep's settings, the code version."""
+        """The store key of a point: its fields, the sweep's settings, the code's version and
+        fingerprint."""
         return {"point": point.as_dict(), "episodes": self.episodes,
                 "master_seed": self.master_seed, "rules": self.rules.to_dict(),
                 "convergence": asdict(self.convergence), "keeperlab": __version__,
-                "kernels": source_fingerprint()}
+                "code": CODE_FINGERPRINT}
 
 
 def grid(strategies, seeds, **axes):
     """All combinations of ``strategies``, seed indices ``seeds`` (an int n for 0..n-1, or an
-    iterable) and learner axes (alpha, gamma, lam, epsilon, width, tilings: lists of values).
-    Learner axes only multiply the ``sarsa`` points."""
+    iterable) and learner axes (:data:`AXES`: lists of values). Learner axes only multiply
+    the ``sarsa`` points."""
     strategies = list(strategies)
     known = set(KEEPERS) | {SARSA}
     bad = [s for s in strategies if s not in known]
@@ -103,27 +126,67 @@ def grid(strategies, seeds, **axes):
     points = []
     for strategy in strategies:
         for settings in (combos if strategy == SARSA else [()]):
-            _learner(dict(settings))  # validates the values up front
+            check_settings(strategy, dict(settings))  # validates the values up front
             points.extend(Point(strategy, s, settings) for s in seeds)
     return points
 
 
-def _learner(settings):
+def offsets_seed(master_seed, training):
+    """The seed of the random tile offsets of Sarsa keeper number ``training``."""
+    return np.random.SeedSequence(master_seed, spawn_key=(training, 2))
+
+
+def check_settings(strategy, settings):
+    """Raise a ValueError naming what is wrong with a point's ``settings``: Sarsa points take
+    :data:`AXES`, the random keeper :data:`HELD_RANDOM_AXES`, the other keepers none."""
+    allowed = AXES if strategy == SARSA else HELD_RANDOM_AXES if strategy == "random" else ()
+    unknown = sorted(set(settings) - set(allowed))
+    if unknown:
+        raise ValueError(f"settings {unknown} do not apply to strategy {strategy!r}; it takes "
+                         f"{list(allowed)}")
+    if settings.get("scoring", "greedy") not in SCORINGS:
+        raise ValueError(f"scoring must be one of {list(SCORINGS)}, got {settings['scoring']!r}")
+    _learner(settings, np.random.default_rng(0))
+
+
+def _learner(settings, offsets_rng):
     params = SarsaParams(**{k: v for k, v in settings.items() if k in LEARNER_AXES})
-    coder = TileCoder.paper(width=settings.get("width", 0.7), tilings=settings.get("tilings", 4))
-    return params, coder
+    width, tilings = settings.get("width", 0.7), settings.get("tilings", 4)
+    offsets = paper_offsets(settings.get("offsets", "even"), tilings, width, offsets_rng)
+    return params, TileCoder.paper(width=width, tilings=tilings, offsets=offsets)
+
+
+def _move_share(result):
+    return float(result.actions[0] / result.actions.sum()) if result.actions.sum() else 0.0
 
 
 def run_point(sweep, point):
-    """One grid point's result row (the same row wherever and whenever it runs)."""
+    """One grid point's result row (the same row wherever and whenever it runs).
+
+    A Sarsa point trains keeper ``point.seed`` to convergence and scores it on the
+    experiment's episodes by ``scoring``: "greedy" (learning off, epsilon 0), "epsilon"
+    (learning off, the training epsilon) or "learning" (still learning, the training
+    epsilon); its row adds the training's episodes and whether it converged. A random point
+    with a ``decision_interval`` holds each random choice that many cycles. Sarsa and held
+    random rows add ``move_share``, the share of decisions that chose MOVE."""
+    settings = dict(point.settings)
     seed = evaluation_seed(sweep.master_seed, point.seed)
     row = {}
     if point.strategy == SARSA:
-        params, coder = _learner(dict(point.settings))
+        params, coder = _learner(settings,
+                                 np.random.default_rng(offsets_seed(sweep.master_seed, point.seed)))
         keeper, training = train(seed=training_seed(sweep.master_seed, point.seed), params=params,
                                  coder=coder, convergence=sweep.convergence, rules=sweep.rules)
-        result = evaluate(keeper, sweep.episodes, seed, sweep.rules)
-        row = {"training_episodes": training.episodes, "converged": training.converged}
+        scoring = settings.get("scoring", "greedy")
+        epsilon = 0.0 if scoring == "greedy" else params.epsilon
+        result = evaluate(keeper, sweep.episodes, seed, sweep.rules, learn=scoring == "learning",
+                          epsilon=epsilon)
+        row = {"training_episodes": training.episodes, "converged": training.converged,
+               "move_share": _move_share(result)}
+    elif settings:
+        held = SarsaKeeper(params=SarsaParams(decision_interval=settings["decision_interval"]))
+        result = evaluate(held, sweep.episodes, seed, sweep.rules, epsilon=1.0)
+        row = {"move_share": _move_share(result)}
     else:
         result = simulate(point.strategy, sweep.episodes, seed, sweep.rules)
     out = experiment_row(point.seed, point.strategy, result)
@@ -167,6 +230,15 @@ class ResultStore:
     def save(self, key, row):
         """Atomically; the row keeps its column order (floats round-trip exactly)."""
         write_text(self.path(key), json.dumps({"key": key, "row": row}) + "\n")
+
+    def prune(self, keys):
+        """Delete the files of the folder that hold none of ``keys`` (results of other code
+        or settings); returns how many went."""
+        keep = {self.path(key).name for key in keys}
+        stale = [p for p in sorted(self.folder.glob("*.json")) if p.name not in keep]
+        for path in stale:
+            path.unlink()
+        return len(stale)
 
     def check(self):
         """Files in the folder that are not readable JSON records (corrupt or stray)."""

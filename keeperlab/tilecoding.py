@@ -26,6 +26,38 @@ def even_offsets(tilings, tiles, width, low, high):
     return np.arange(tilings) * ((high - low) - tiles * width) / (tilings - 1)
 
 
+def tiles3_offsets(tilings, tiles, width, low, high, variable):
+    """Offsets displaced asymmetrically as tiles3 does (Sutton's tile coding software): tiling t
+    of variable v starts at ((2v + 1) t mod tilings) / tilings of the free span
+    high - low - tiles x width, the span playing the tile width's role in tiles3's grid."""
+    span = (high - low) - tiles * width
+    return ((2 * variable + 1) * np.arange(tilings) % tilings) / tilings * span
+
+
+def random_offsets(tilings, tiles, width, low, high, rng):
+    """Offsets drawn uniformly over the free span high - low - tiles x width, from ``rng``."""
+    return rng.uniform(0.0, max((high - low) - tiles * width, 0.0), tilings)
+
+
+OFFSET_RULES = ("even", "random", "tiles3")
+
+
+def paper_offsets(rule, tilings=4, width=0.7, rng=None):
+    """Offsets of the paper's coder (one tile of ``width`` over [-1, 1], six variables) by
+    ``rule``: None for "even" (the coder's own :func:`even_offsets`), else a (6, tilings)
+    array, "random" (:func:`random_offsets`, drawn from ``rng``, a numpy Generator) or
+    "tiles3" (:func:`tiles3_offsets`)."""
+    if rule not in OFFSET_RULES:
+        raise ValueError(f"offsets must be one of {list(OFFSET_RULES)}, got {rule!r}")
+    if rule == "even":
+        return None
+    if rule == "random":
+        if not isinstance(rng, np.random.Generator):
+            raise ValueError("random offsets need rng, a numpy.random.Generator")
+        return np.stack([random_offsets(tilings, 1, width, -1.0, 1.0, rng) for _ in range(6)])
+    return np.stack([tiles3_offsets(tilings, 1, width, -1.0, 1.0, v) for v in range(6)])
+
+
 def _per_variable(name, value, variables):
     array = np.broadcast_to(np.asarray(value, dtype=float), (variables,)).copy() if np.ndim(
         value) == 0 else np.asarray(value, dtype=float)

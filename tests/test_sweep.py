@@ -92,5 +92,5 @@ def test_another_code_version_is_not_reused(tmp_path, monkeypatch):
     point = small_points()[0]
     key = SWEEP.key(point)
     store.save(key, {"x": 1})
-    monkeypatch.setattr("keeperlab.sweep.source_fingerprint", lambda: "another-version")
+    monkeypatch.setattr("keeperlab.sweep.CODE_FINGERPRINT", "another-version")
     assert store.load(SWEEP.key(point)) is None  # another file name: computed afresh
