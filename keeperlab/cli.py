@@ -112,6 +112,24 @@ def build_parser():
     sw.add_argument("--json", action="store_true", help="print one JSON object")
     sw.set_defaults(run=_sweep)
 
+    abl = commands.add_parser(
+        "ablation",
+        help="the ablation of the Sarsa keeper's unstated choices, resumable",
+        description="Run every reading of the ablation (keeperlab.ablation) not yet in --store "
+                    "and print its summary; notebooks/ablation.ipynb (keeperlab reproduce "
+                    "--only ablation) draws it from the same store.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    abl.add_argument("--smoke", action="store_true", help="small settings, for checks")
+    abl.add_argument("--store", default="data/sweeps/ablation",
+                     help="results folder; finished experiments there are reused")
+    abl.add_argument("--workers", type=_positive_int, default=1,
+                     help="local worker processes (1: serial)")
+    abl.add_argument("--real-server-points", action="store_true",
+                     help="print the three readings to confirm on the real server as JSON")
+    abl.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    abl.set_defaults(run=_ablation)
+
     ren = commands.add_parser(
         "render",
         help="draw one trial as an animated GIF",
@@ -229,7 +247,7 @@ def _reproduce(args):
 
 
 def _executor(args):
-    if args.scheduler:
+    if getattr(args, "scheduler", None):
         try:
             from distributed import Client
         except ImportError:
@@ -285,6 +303,30 @@ def _records(frame):
     """Rows as dicts with missing values as None (JSON has no NaN)."""
     return [{k: (None if isinstance(v, float) and v != v else v) for k, v in row.items()}
             for row in frame.to_dict("records")]
+
+
+def _ablation(args):
+    from . import ablation
+
+    settings = ablation.SMOKE if args.smoke else ablation.AblationSettings()
+    owner, executor = _executor(args)
+    start = time.perf_counter()
+    try:
+        result = ablation.run_ablation(settings, args.store, executor,
+                                       progress=not args.no_progress)
+    except ValueError as error:
+        raise SystemExit(f"keeperlab ablation: error: {error}") from None
+    finally:
+        if owner is not None:
+            owner.shutdown()
+    if args.real_server_points:
+        print(json.dumps(ablation.real_server_points(result.summary)))
+        return 0
+    print(f"{len(result.rows)} experiments: {result.computed} run, {result.reused} reused from "
+          f"{args.store}, {time.perf_counter() - start:.0f} s")
+    print(result.summary[["reading", "success_rate", "ci_low", "ci_high", "consistent"]]
+          .to_string(index=False))
+    return 0
 
 
 def _render(args):

@@ -2,6 +2,7 @@
 figures cannot drift from what the simulator does). Every function returns a matplotlib
 Figure; :func:`save_figure` writes it byte-stably as PNG and PDF."""
 
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -400,5 +401,46 @@ def validation_residuals(steps):
         ax.set_xlabel("residual / noise bound")
     axes[0].set_ylabel("density")
     axes[0].legend(frameon=False, fontsize=8)
+    figure.tight_layout()
+    return figure
+
+
+def ablation_factor(summary, factor, baseline_x, published_rate, published_band):
+    """Success rate (95 % CI) against the settings of one ablation factor, a series per
+    learner variant (joined by lines where the settings are numbers), with the baseline reading
+    drawn at ``baseline_x`` (its value or label in the factor) and the published rate with its
+    +-2 SE band (rates as fractions)."""
+    rows = summary[summary.factor == factor]
+    base = summary[summary.factor == "baseline"].iloc[0]
+    sarsa_series = [s for s in dict.fromkeys(rows.series) if s.startswith("Sarsa")]
+    extra = [{**base.to_dict(), "series": s, "x": baseline_x} for s in sarsa_series or ["Sarsa"]]
+    if factor == "decision interval":
+        extra += summary[summary.series == "random, held"].to_dict("records")
+    points = pd.concat([pd.DataFrame(extra), rows], ignore_index=True)
+    categories = list(dict.fromkeys(points.x))
+    numeric = all(isinstance(x, (int, float)) for x in categories)
+    if numeric:
+        categories = sorted(categories)
+    position = {x: k for k, x in enumerate(categories)}
+    figure, ax = plt.subplots(figsize=(max(5.0, 1.2 * len(categories) + 2.0), 3.6))
+    ax.axhspan(100 * (published_rate - published_band), 100 * (published_rate + published_band),
+               color="#d62728", alpha=0.12, lw=0)
+    ax.axhline(100 * published_rate, color="#d62728", lw=1,
+               label=f"paper: {100 * published_rate:.2f} % +- 2 SE")
+    series = list(dict.fromkeys(points.series))
+    for k, name in enumerate(series):
+        mine = points[points.series == name].sort_values("x", key=lambda s: s.map(position))
+        shift = (k - (len(series) - 1) / 2) * 0.08
+        ax.errorbar(mine.x.map(position).to_numpy() + shift, 100 * mine.success_rate,
+                    yerr=[100 * (mine.success_rate - mine.ci_low),
+                          100 * (mine.ci_high - mine.success_rate)],
+                    marker="o", ms=4, capsize=3, lw=1, ls="-" if numeric else "none",
+                    label=name)
+    ax.set_xticks(range(len(categories)), [textwrap.fill(str(c), 16) for c in categories],
+                  fontsize=8)
+    ax.set_xlabel(factor)
+    ax.set_ylabel("success rate (%), 95 % CI")
+    ax.set_title(f"Ablation: {factor}")
+    ax.legend(fontsize=7, frameon=False)
     figure.tight_layout()
     return figure

@@ -67,6 +67,17 @@ ARTEFACTS = (
                       "paper/figures/validation-rates.png",
                       "paper/figures/validation-lengths.png",
                       "paper/figures/validation-residuals.png")),
+    Artefact("ablation", "ablation.ipynb",
+             "which reading of the Sarsa keeper reaches the paper's 37 %: paper/ablation.md",
+             full={"store": "data/sweeps/ablation", "master_seed": 2021, "experiments": 30,
+                   "episodes": 50, "max_episodes": 5000, "min_episodes": 200, "workers": 2},
+             smoke={"store": "data/sweeps/ablation-smoke", "master_seed": 2021,
+                    "experiments": 3, "episodes": 5, "max_episodes": 40, "min_episodes": 20,
+                    "workers": 1},
+             outputs=("data/ablation.csv", "data/ablation.json", "paper/ablation.md")
+             + tuple(f"paper/figures/ablation-{f}.png" for f in (
+                 "decision-interval", "lambda", "epsilon", "gamma", "alpha", "traces",
+                 "representation", "reward", "scoring"))),
     Artefact("report", "report.ipynb", "the reproduction report paper/README.md",
              full={"reference_dir": ""}, smoke={"reference_dir": ""},
              outputs=("paper/README.md",)),

@@ -81,3 +81,15 @@ def test_bad_sarsa_arguments(args, word):
     run = keeperlab(*args)
     assert run.returncode != 0
     assert word in run.stderr
+
+
+def test_ablation_smoke_resumes_and_names_the_real_server_points(tmp_path):
+    store = tmp_path / "ablation"
+    run = keeperlab("ablation", "--smoke", "--store", str(store), "--no-progress")
+    assert run.returncode == 0, run.stderr
+    assert " 0 reused" in run.stdout and "the report's reading" in run.stdout
+    again = keeperlab("ablation", "--smoke", "--store", str(store), "--no-progress",
+                      "--real-server-points")
+    assert again.returncode == 0, again.stderr
+    points = json.loads(again.stdout)
+    assert len(points) == 3 and points[0] == ["baseline: the report's reading", {}]
