@@ -105,7 +105,7 @@ def test_report_answers_and_names_the_real_server_points(tiny_run, tmp_path):
     written = ablation.write_outputs(result, tmp_path, seconds=1.0)
     text = (tmp_path / "paper" / "ablation.md").read_text()
     assert text.startswith("# Which reading") and "## Closing table" in text
-    assert ablation.answer(result.summary) in text
+    assert ablation.answer(result.summary, result.rows) in text
     points = ablation.real_server_points(result.summary)
     assert len({name for name, _ in points}) == 3 and points[0][1] == {}
     table = pd.read_csv(tmp_path / "data" / "ablation.csv")
