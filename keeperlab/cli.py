@@ -33,6 +33,8 @@ def _integer_type(minimum):
 
 _positive_int = _integer_type(1)
 _non_negative_int = _integer_type(0)
+SWEEP_AXES = {"alpha": float, "gamma": float, "lam": float, "epsilon": float, "width": float,
+              "tilings": int}  # the sweep axes the command line takes
 
 
 def build_parser():
@@ -97,8 +99,7 @@ def build_parser():
                     help="seed indices 0..N-1 per strategy and setting")
     sw.add_argument("--episodes", type=_positive_int, default=50, help="trials per experiment")
     sw.add_argument("--seed", type=_non_negative_int, default=0, help="master seed")
-    for axis, kind in (("alpha", float), ("gamma", float), ("lam", float), ("epsilon", float),
-                       ("width", float), ("tilings", int)):
+    for axis, kind in SWEEP_AXES.items():
         sw.add_argument(f"--{axis}", type=kind, nargs="+", default=None,
                         help=f"values of the Sarsa {axis} to sweep (sarsa only)")
     sw.add_argument("--store", default="data/sweeps/default",
@@ -112,6 +113,24 @@ def build_parser():
     sw.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     sw.add_argument("--json", action="store_true", help="print one JSON object")
     sw.set_defaults(run=_sweep)
+
+    abl = commands.add_parser(
+        "ablation",
+        help="the ablation of the Sarsa keeper's unstated choices, resumable",
+        description="Run every reading of the ablation (keeperlab.ablation) not yet in --store "
+                    "and print its summary; notebooks/ablation.ipynb (keeperlab reproduce "
+                    "--only ablation) draws it from the same store.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    abl.add_argument("--smoke", action="store_true", help="small settings, for checks")
+    abl.add_argument("--store", default="data/sweeps/ablation",
+                     help="results folder; finished experiments there are reused")
+    abl.add_argument("--workers", type=_positive_int, default=1,
+                     help="local worker processes (1: serial)")
+    abl.add_argument("--real-server-points", action="store_true",
+                     help="print the three readings to confirm on the real server as JSON")
+    abl.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    abl.set_defaults(run=_ablation)
 
     ren = commands.add_parser(
         "render",
@@ -241,7 +260,7 @@ def _reproduce(args):
 
 
 def _executor(args):
-    if args.scheduler:
+    if getattr(args, "scheduler", None):
         try:
             from distributed import Client
         except ImportError:
@@ -259,9 +278,9 @@ def _executor(args):
 
 def _sweep(args):
     from .store import write_csv
-    from .sweep import AXES, Sweep, grid, run_sweep
+    from .sweep import Sweep, grid, run_sweep
 
-    axes = {a: getattr(args, a) for a in AXES if getattr(args, a) is not None}
+    axes = {a: getattr(args, a) for a in SWEEP_AXES if getattr(args, a) is not None}
     try:
         points = grid(args.strategies, args.experiments, **axes)
         sweep = Sweep(episodes=args.episodes, master_seed=args.seed)
@@ -282,7 +301,7 @@ def _sweep(args):
     seconds = time.perf_counter() - start
     if args.out:
         write_csv(args.out, result.table)
-    groups = ["strategy"] + [a for a in AXES if a in result.table.columns]
+    groups = ["strategy"] + [a for a in SWEEP_AXES if a in result.table.columns]
     summary = result.table.groupby(groups, dropna=False).success_rate.agg(["mean", "std", "count"])
     if args.json:
         print(json.dumps({"points": len(points), "computed": result.computed,
@@ -299,6 +318,30 @@ def _records(frame):
     """Rows as dicts with missing values as None (JSON has no NaN)."""
     return [{k: (None if isinstance(v, float) and v != v else v) for k, v in row.items()}
             for row in frame.to_dict("records")]
+
+
+def _ablation(args):
+    from . import ablation
+
+    settings = ablation.SMOKE if args.smoke else ablation.AblationSettings()
+    owner, executor = _executor(args)
+    start = time.perf_counter()
+    try:
+        result = ablation.run_ablation(settings, args.store, executor,
+                                       progress=not args.no_progress)
+    except ValueError as error:
+        raise SystemExit(f"keeperlab ablation: error: {error}") from None
+    finally:
+        if owner is not None:
+            owner.shutdown()
+    if args.real_server_points:
+        print(json.dumps(ablation.real_server_points(result.summary)))
+        return 0
+    print(f"{len(result.rows)} experiments: {result.computed} run, {result.reused} reused from "
+          f"{args.store}, {time.perf_counter() - start:.0f} s")
+    print(result.summary[["reading", "success_rate", "ci_low", "ci_high", "consistent"]]
+          .to_string(index=False))
+    return 0
 
 
 def _render(args):

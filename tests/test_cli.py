@@ -106,3 +106,15 @@ def test_a_pickle_as_weights_is_not_a_keeper_and_gets_no_unsafe_advice(tmp_path)
     assert "weights.npz' is not a keeperlab Sarsa keeper" in run.stderr, run.stderr
     assert "allow_pickle" not in run.stderr and "unsafe" not in run.stderr
     assert "Traceback" not in run.stderr
+
+
+def test_ablation_smoke_resumes_and_names_the_real_server_points(tmp_path):
+    store = tmp_path / "ablation"
+    run = keeperlab("ablation", "--smoke", "--store", str(store), "--no-progress")
+    assert run.returncode == 0, run.stderr
+    assert " 0 reused" in run.stdout and "the report's reading" in run.stdout
+    again = keeperlab("ablation", "--smoke", "--store", str(store), "--no-progress",
+                      "--real-server-points")
+    assert again.returncode == 0, again.stderr
+    points = json.loads(again.stdout)
+    assert len(points) == 3 and points[0] == ["baseline: the report's reading", {}]
