@@ -383,7 +383,7 @@ def ablation_factor(summary, factor, baseline_x, published_rate, published_band)
     if numeric:
         categories = sorted(categories)
     position = {x: k for k, x in enumerate(categories)}
-    figure, ax = plt.subplots(figsize=(max(5.0, 1.2 * len(categories) + 2.0), 3.6))
+    figure, ax = new_figure(figsize=(max(5.0, 1.2 * len(categories) + 2.0), 3.6))
     ax.axhspan(100 * (published_rate - published_band), 100 * (published_rate + published_band),
                color="#d62728", alpha=0.12, lw=0)
     ax.axhline(100 * published_rate, color="#d62728", lw=1,

@@ -227,7 +227,6 @@ def self_intercept(state, p, goalie, toward_goal, out, first_only=False):
         long_step = cycle > SHORT_STEPS
         # canReachAfterDash's noise terms (self_intercept_v13.cpp:2230-2233, 2457-2471)
         ball_noise = math.hypot(bx - state[BX], by - state[BY]) * BALL_RAND * 0.5
-        limit = control - 0.4
         if d <= control - CONTROL_BUFFER:
             n = _row(out, n, cycle, 0, 0, 0.0, 0.0, bx, by, d, ix, iy)
             first = first or cycle
@@ -274,12 +273,13 @@ def self_intercept(state, p, goalie, toward_goal, out, first_only=False):
                 ball_along = (bx - px) * ux + (by - py) * uy
                 passed = travel * RUN_OVER_NOISE_RATE + RUN_OVER_MARGIN > ball_along + ball_noise
                 player_noise = math.hypot(sx - px, sy - py) * PLAYER_RAND * 0.5
-                limit = max(control - 0.225, control - (0.2 + player_noise + ball_noise))
+                near = gap < max(control - 0.225, control - (0.2 + player_noise + ball_noise))
             else:
                 along = (bx - sx) * ux + (by - sy) * uy
                 across = abs(-(bx - sx) * uy + (by - sy) * ux)
                 passed = along < 0.0 and across < control - CONTROL_BUFFER
-            if gap <= control - CONTROL_BUFFER or (long_step and gap < limit) or passed:
+                near = False
+            if gap <= control - CONTROL_BUFFER or near or passed:
                 if best_turns < 0 or turns < best_turns or (turns == best_turns and gap < best_gap):
                     best_turns, best_gap, best_power, best_sx, best_sy = turns, gap, power, sx, sy
         if best_turns >= 0:
