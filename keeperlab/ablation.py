@@ -17,7 +17,9 @@ Every point runs on the sweep machinery (:mod:`keeperlab.sweep`): experiment i o
 trains keeper i on ``training_seed(master_seed, i)`` and scores it on the episodes of
 ``evaluation_seed(master_seed, i)``, the seeds of :mod:`keeperlab.experiments`, so points are
 compared on common random numbers (and the baseline is the study's Sarsa keeper). Each finished
-experiment is kept in the resumable store, keyed by the code's fingerprint.
+experiment is kept in the resumable store, keyed by what the code decides
+(:func:`decision_fingerprint`): a change that leaves every decision as it was (speed work, a
+refactor) keeps the store; one that changes any decision of the probe recomputes it all.
 
 A reading is *consistent* with the published success when its mean successes per 50 episodes
 lie within two standard errors of the published 18.73 (:func:`keeperlab.paper.summary_verdict`,
@@ -25,10 +27,11 @@ the report's rule); the Study II claim (Sarsa beats random) is judged as in the 
 (:func:`keeperlab.paper.claim_verdict`).
 """
 
+import hashlib
 import itertools
 import json
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -37,11 +40,11 @@ from scipy import stats
 
 from .checks import check_int
 from .experiments import SARSA
-from .paper import PUBLISHED_EXPERIMENTS, PUBLISHED_SUMMARIES, claim_verdict, summary_verdict
+from .paper import PUBLISHED_EXPERIMENTS, PUBLISHED_SUMMARIES, claim_verdict, real_verdict, summary_verdict
 from .sarsa import Convergence
 from .stats import wilcoxon_greater
 from .store import write_text, write_with_provenance
-from .sweep import Point, ResultStore, Sweep, check_settings, run_sweep
+from .sweep import Point, ResultStore, Sweep, check_settings, run_point, run_sweep
 from .tables import to_markdown
 
 PUBLISHED = PUBLISHED_SUMMARIES["table7"]  # successes per experiment of 50 episodes
@@ -182,6 +185,22 @@ class AblationSettings:
 
 
 SMOKE = AblationSettings(experiments=3, episodes=5, max_episodes=40, min_episodes=20)
+# the probe of decision_fingerprint: every first-round reading trained and scored small
+PROBE = AblationSettings(experiments=1, episodes=20, max_episodes=40, min_episodes=20)
+
+
+def decision_fingerprint(readings=None):
+    """What the code decides, as a digest: the rows of every reading in ``readings`` (default
+    the first round, :func:`factor_readings` and :func:`control_readings`) trained and scored
+    at :data:`PROBE`'s size (about 2,500 episodes, every learner setting and control). The
+    store's keys carry it instead of the source fingerprint of :mod:`keeperlab.sweep`, so
+    that code changes that change no decision keep the finished experiments. A change that
+    alters decisions only outside the probe's episodes goes unseen: delete the store to
+    recompute."""
+    readings = readings if readings is not None else factor_readings() + control_readings()
+    rows = [run_point(PROBE.sweep, point) for point in _points(readings, PROBE.experiments)]
+    text = json.dumps(rows, sort_keys=True, default=float)
+    return "decisions:" + hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 @dataclass(frozen=True)
@@ -199,9 +218,9 @@ def _points(readings, experiments):
     return [Point(r.strategy, i, r.settings) for r in readings for i in range(experiments)]
 
 
-def _run(readings, settings, store, executor, progress):
+def _run(readings, settings, sweep, store, executor, progress):
     points = _points(readings, settings.experiments)
-    result = run_sweep(points, settings.sweep, store, executor, progress)
+    result = run_sweep(points, sweep, store, executor, progress)
     names = [r.name for r in readings for _ in range(settings.experiments)]
     return result.table.assign(reading=names), result.computed, result.reused, points
 
@@ -215,14 +234,16 @@ def run_ablation(settings=AblationSettings(), store=None, executor=None, progres
     store = ResultStore(store) if store is not None and not isinstance(store, ResultStore) \
         else store
     first = factor_readings() + control_readings()
-    rows, computed, reused, points = _run(first, settings, store, executor, progress)
+    sweep = settings.sweep if store is None else replace(settings.sweep,
+                                                         code=decision_fingerprint(first))
+    rows, computed, reused, points = _run(first, settings, sweep, store, executor, progress)
     combined = combinations(summarise(rows, first), settings.combined_factors)
-    more, computed_more, reused_more, points_more = _run(combined, settings, store, executor,
-                                                         progress)
+    more, computed_more, reused_more, points_more = _run(combined, settings, sweep, store,
+                                                         executor, progress)
     readings = first + combined
     rows = pd.concat([rows, more], ignore_index=True)
     if store is not None:
-        store.prune([settings.sweep.key(p) for p in points + points_more])
+        store.prune([sweep.key(p) for p in points + points_more])
     return AblationResult(settings, rows, summarise(rows, readings), computed + computed_more,
                           reused + reused_more)
 
@@ -287,6 +308,49 @@ def real_server_points(summary):
     rest = others[others.reading != closest.reading]
     best = rest.loc[rest.success_rate.idxmax()]
     return [(r.reading, dict(r.settings)) for r in (base, closest, best)]
+
+
+def real_server(summary, trials, seed=0):
+    """The real HFO server's results for the :func:`real_server_points` it has trainings of
+    in ``trials`` (the reference data, :func:`keeperlab.reference.data.trials`): reading ->
+    trainings, training episodes (mean), greedy evaluation blocks, success rate, and the
+    Study II test against the server's random keeper (one-sided Mann-Whitney U of successes
+    per block, as the reproduction report's real-server column)."""
+    from .reference import study as real
+
+    out = {}
+    random = real.block_successes(trials, "random")
+    for name, settings in real_server_points(summary):
+        evaluations = real.sarsa_evaluations(trials, settings)
+        if not evaluations:
+            continue
+        blocks = np.concatenate(list(evaluations.values()))
+        test = real.compare_blocks(blocks, random, SARSA, "random", seed)
+        trainings = real.sarsa_trainings(trials, settings)
+        out[name] = {"trainings": len(evaluations),
+                     "training_episodes": (float(np.mean([t.size for t in trainings.values()]))
+                                           if trainings else float("nan")),
+                     "blocks": int(blocks.size), "success_rate": float(blocks.mean() / 50),
+                     "vs_random": test.difference, "vs_random_p": test.p_value,
+                     "study2_claim": real_verdict(test)}
+    return out
+
+
+def real_server_table(summary, real):
+    """The real-server points beside the simulator's: a row per point measured."""
+    rows = []
+    for name, _ in real_server_points(summary):
+        if name not in real:
+            continue
+        mine, theirs = summary[summary.reading == name].iloc[0], real[name]
+        rows.append({"reading": name,
+                     "simulator success % [95 % CI]": _rate_cell(mine),
+                     "real server success %": _pct(theirs["success_rate"]),
+                     "real trainings (mean episodes)": f"{theirs['trainings']} "
+                                                       f"({theirs['training_episodes']:.0f})",
+                     "real: Sarsa > random (diff per 50, p)": _test_cell(
+                         theirs["vs_random"], theirs["vs_random_p"], theirs["study2_claim"])})
+    return pd.DataFrame(rows)
 
 
 def figure_stem(factor):
@@ -387,6 +451,8 @@ def report_markdown(result, real=None, seconds=None):
     """``paper/ablation.md``: the answer, a figure and a table per factor, the controls, the
     combinations, the closing table and the choices made where the paper is silent."""
     s, summary = result.settings, result.summary
+    real = real or {}
+    rates = {name: r["success_rate"] for name, r in real.items()}
     lines = ["# Which reading of the paper's Sarsa keeper reaches 37 %?", "",
              "An ablation of the choices the paper leaves unstated, on keeperlab's simulator. "
              "Generated by `notebooks/ablation.ipynb` (`keeperlab.ablation`); do not edit.", "",
@@ -431,17 +497,26 @@ def report_markdown(result, real=None, seconds=None):
               "Which readings are consistent with the published number, and which of the "
               "paper's claims survive under each (Study I, the Agent2D keeper against random, "
               "does not depend on the learner's reading: see the reproduction report).", "",
-              to_markdown(closing_table(summary[summary.strategy == SARSA], real)), "",
+              to_markdown(closing_table(summary[summary.strategy == SARSA], rates)), "",
               "## The real server", ""]
     points = real_server_points(summary)
+    missing = [name for name, _ in points if name not in real]
     lines += ["The three readings most worth confirming on the real HFO server (the baseline, "
               "the reading closest to the published rate, the best of the rest): "
               + "; ".join(f"*{name}* (`{settings}`)" for name, settings in points) + ". "
-              + ("Their real-server rates are in the closing table." if real else
-                 "**Pending**: they need keeperlab's learner on the server "
-                 "(`keeperlab reference sarsa`) with these settings; `keeperlab ablation "
-                 "--real-server-points` prints them."), "",
-              "## Choices where the paper and the issue are silent", "",
+              "On the server keeperlab's own learner (`keeperlab.reference.agent`, the "
+              "simulator's decision and update kernels) trains to the same convergence rule "
+              "in launches of 100 trials (`keeperlab reference sarsa --settings ...`) and is "
+              "then scored greedily on 30 blocks of 50 trials; each training is one keeper, "
+              "so a point's real-server rate pools its trainings' blocks. Study II there is "
+              "the reproduction report's real-server test: one-sided Mann-Whitney U of "
+              "successes per block against the server's random keeper.", ""]
+    if real:
+        lines += [to_markdown(real_server_table(summary, real)), ""]
+    if missing:
+        lines += ["**Pending**: " + "; ".join(f"*{name}*" for name in missing)
+                  + " (`keeperlab ablation --real-server-points` prints their settings).", ""]
+    lines += ["## Choices where the paper and the issue are silent", "",
               "- A decision held k cycles ends early when the trial ends; with gamma per cycle "
               "it discounts the next value by gamma^k and traces by gamma^k lambda, and sums "
               "its cycles' rewards discounted by gamma^j.",

@@ -179,8 +179,26 @@ def build_parser():
             sub.add_argument("--trainings", nargs="+", type=_positive_int,
                              default=list(range(1, SARSA_TRAININGS + 1)),
                              help="training numbers to run")
+            sub.add_argument("--settings", type=_settings, default=None,
+                             help="the learner's settings as JSON, SarsaParams fields (an "
+                                  "ablation reading's, as `keeperlab ablation "
+                                  "--real-server-points` prints them); default the paper's")
         sub.set_defaults(run=_reference)
     return parser
+
+
+def _settings(text):
+    """``--settings``: a JSON object of SarsaParams fields, checked."""
+    from .sarsa import SarsaParams
+
+    try:
+        settings = json.loads(text)
+        if not isinstance(settings, dict):
+            raise ValueError(f"a JSON object of SarsaParams fields, got {text!r}")
+        SarsaParams(**settings)
+    except (ValueError, TypeError) as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+    return settings
 
 
 def _output_file(command, option, path):
@@ -376,7 +394,8 @@ def _reference(args):
                     s.run(args.hfo_home, args.root, stall_s=args.stall_s)
         else:
             for training in args.trainings:
-                rs.run_sarsa(args.hfo_home, args.root, training, stall_s=args.stall_s)
+                rs.run_sarsa(args.hfo_home, args.root, training, stall_s=args.stall_s,
+                             settings=args.settings)
     except ValueError as error:
         raise SystemExit(f"keeperlab reference {args.reference_command}: error: {error}") from None
     return 0

@@ -1,7 +1,10 @@
-"""Gymnasium environment ``keeperlab/Goalkeeper-v0`` (needs the ``gym`` extra).
+"""Gymnasium environment ``keeperlab/Goalkeeper-v0`` (needs the ``gym`` extra), single and
+natively vectorised.
 
     import gymnasium, keeperlab.envs
     env = gymnasium.make("keeperlab/Goalkeeper-v0")
+    envs = gymnasium.make_vec("keeperlab/Goalkeeper-v0", num_envs=256,
+                              vectorization_mode="vector_entry_point")
 """
 
 import math
@@ -9,11 +12,16 @@ import math
 import gymnasium
 import numpy as np
 from gymnasium import spaces
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+from numba import typed
 
 from . import constants as C
 from .checks import check_int
 from .kernels import state as S
 from .kernels import trial as kt
+from .kernels import vector as kv
 from .kernels.goalie import N_PATHS
 from .kernels.observation import N_VARIABLES
 from .kernels.perception import perceive
@@ -188,9 +196,96 @@ class GoalkeeperEnv(gymnasium.Env):
         return None
 
 
+OUTCOME_NAMES = np.array([Outcome(code).name for code in range(len(Outcome))], dtype=object)
+
+
+class GoalkeeperVectorEnv(VectorEnv):
+    """``num_envs`` :class:`GoalkeeperEnv` trials stepped together in one compiled call
+    (:mod:`keeperlab.kernels.vector`), with the paper's observation.
+
+    ``reset(seed=s)`` seeds trial ``i`` with ``s + i`` (a list gives each trial its seed), so
+    that trial ``i`` plays what ``GoalkeeperEnv().reset(seed=s + i)`` and its steps play,
+    number for number. Autoreset is Gymnasium's next-step mode: the step after a trial ends
+    resets it (its action is ignored; reward 0, not terminated). ``infos`` are those of
+    ``SyncVectorEnv`` over single envs: ``outcome`` (and ``cycle`` after a played step),
+    each with its ``_outcome`` / ``_cycle`` mask.
+
+    ## Arguments
+    ``num_envs`` (>= 1), ``rules`` (:class:`~keeperlab.TrialRules`), ``observation`` (only
+    "paper"), ``decision_interval`` (cycles each action is played, default 1).
+    """
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    def __init__(self, num_envs=1, rules=None, observation="paper", decision_interval=1):
+        self.num_envs = check_int("num_envs", num_envs, 1)
+        self.rules = TrialRules() if rules is None else rules
+        if not isinstance(self.rules, TrialRules):
+            raise ValueError(f"rules must be a TrialRules, got {type(self.rules).__name__}")
+        if observation != "paper":
+            raise ValueError(f"observation must be 'paper' for the vector env, got {observation!r}")
+        self.decision_interval = check_int("decision_interval", decision_interval, 1)
+        self.single_action_space = spaces.Discrete(2)
+        self.single_observation_space = spaces.Box(-1.0, 1.0, (N_VARIABLES,), np.float32)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self._rules = self.rules.to_array()
+        self._states = np.zeros((self.num_envs, S.STATE_SIZE))
+        self._rngs = None
+        self._pending = np.zeros(self.num_envs, dtype=np.bool_)
+        self._obs = np.zeros((self.num_envs, N_VARIABLES), dtype=np.float32)
+        self._rewards = np.zeros(self.num_envs)
+        self._terminated = np.zeros(self.num_envs, dtype=np.bool_)
+        self._outcomes = np.zeros(self.num_envs, dtype=np.int64)
+
+    def _seed(self, seed):
+        if seed is None:
+            seeds = [None] * self.num_envs
+        elif isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+            seeds = [int(seed) + i for i in range(self.num_envs)]
+        elif isinstance(seed, (list, tuple)) and len(seed) == self.num_envs:
+            seeds = list(seed)
+        else:
+            raise ValueError(f"seed must be None, an int or a list of {self.num_envs} ints, "
+                             f"got {seed!r}")
+        self._rngs = typed.List([seeding.np_random(s)[0] for s in seeds])
+
+    def reset(self, *, seed=None, options=None):
+        """Reset every trial. With a seed each trial starts afresh (as a seeded single env);
+        without one the players keep their body angles and the generators go on."""
+        if seed is not None or self._rngs is None:
+            self._seed(seed)
+            self._states[:] = 0.0
+        kv.reset_all(self._states, self._rules, self._rngs, self._obs)
+        self._pending[:] = False
+        return self._obs.copy(), {"outcome": np.full(self.num_envs, Outcome.IN_GAME.name,
+                                                     dtype=object),
+                                  "_outcome": np.ones(self.num_envs, dtype=np.bool_)}
+
+    def step(self, actions):
+        actions = np.asarray(actions)
+        if actions.shape != (self.num_envs,) or not np.isin(actions, (0, 1)).all():
+            raise ValueError(f"actions must be {self.num_envs} values of 0 (MOVE) or 1 "
+                             f"(INTERCEPT), got {actions!r}")
+        if self._rngs is None:
+            raise RuntimeError("call reset() before step()")
+        kv.step_all(self._states, self._rules, self._rngs, actions.astype(np.int64),
+                    self.decision_interval, self._pending, self._obs, self._rewards,
+                    self._terminated, self._outcomes)
+        played = self._outcomes >= 0
+        outcome = np.where(played, OUTCOME_NAMES[np.maximum(self._outcomes, 0)],
+                           Outcome.IN_GAME.name).astype(object)
+        cycle = np.where(played, self._states[:, S.CYCLE], 0).astype(np.int64)
+        infos = {"outcome": outcome, "_outcome": np.ones(self.num_envs, dtype=np.bool_),
+                 "cycle": cycle, "_cycle": played}
+        return (self._obs.copy(), self._rewards.copy(), self._terminated.copy(),
+                np.zeros(self.num_envs, dtype=np.bool_), infos)
+
+
 def register():
     if ENV_ID not in gymnasium.registry:
-        gymnasium.register(id=ENV_ID, entry_point="keeperlab.envs:GoalkeeperEnv")
+        gymnasium.register(id=ENV_ID, entry_point="keeperlab.envs:GoalkeeperEnv",
+                           vector_entry_point="keeperlab.envs:GoalkeeperVectorEnv")
 
 
 register()

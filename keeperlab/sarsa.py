@@ -20,6 +20,7 @@ import numpy as np
 from . import __version__
 from .checks import check_int, check_unit_interval
 from .kernels import sarsa as ks
+from .kernels.referee import OUTCOME_NAMES
 from .rules import TrialRules
 from .simulator import Simulation, generators
 from .tilecoding import TileCoder
@@ -287,7 +288,9 @@ class OnlineSarsa:
         learner.step(1.0, None)              # a terminal state: the episode's last update
 
     ``step`` takes the cycles the last decision lasted (1 by default) for a per-cycle
-    discount (``SarsaParams.discount``).
+    discount (``SarsaParams.discount``). A keeper with a ``decision_interval`` of k holds each
+    action k cycles (:attr:`interval`, fewer when the trial ends) and sums their rewards with
+    a :class:`DecisionReward`, as the simulator does.
 
     ``obs`` are the six normalised variables (:data:`keeperlab.kernels.observation
     .VARIABLE_NAMES`); actions are 0 (MOVE) and 1 (INTERCEPT). The decisions and updates are
@@ -310,6 +313,15 @@ class OnlineSarsa:
         self._traces = ks.new_traces(keeper.weights.size)
         self._action = None
         self._m = 0
+
+    @property
+    def interval(self):
+        """Cycles each decision holds its action (``SarsaParams.decision_interval``)."""
+        return self.keeper.params.decision_interval
+
+    def reward(self):
+        """A fresh :class:`DecisionReward` for the next decision of this keeper."""
+        return DecisionReward(self._learner)
 
     def _observation(self, obs):
         obs = np.asarray(obs, dtype=float)
@@ -339,3 +351,27 @@ class OnlineSarsa:
             self._next_active)
         self._action = None if terminal else int(action)
         return self._action
+
+
+class DecisionReward:
+    """The reward R of one held decision, cycle by cycle: the cycles' terminal rewards less
+    the per-cycle cost, each discounted by gamma^j with a per-cycle discount
+    (:func:`keeperlab.kernels.sarsa.add_cycle_reward`, the simulator's own sum).
+
+        reward = learner.reward()
+        reward.add(OUTCOME_NAMES.index("IN_GAME"))   # each cycle's outcome code
+        learner.step(reward.total, obs, cycles=reward.cycles)
+    """
+
+    def __init__(self, learner):
+        self._learner = learner
+        self.total, self._weight, self.cycles = 0.0, 1.0, 0
+
+    def add(self, outcome):
+        """A cycle that ended in ``outcome`` (a :data:`keeperlab.kernels.referee.OUTCOME_NAMES`
+        index)."""
+        if check_int("outcome", outcome, 0) >= len(OUTCOME_NAMES):
+            raise ValueError(f"outcome must be an index of {OUTCOME_NAMES}, got {outcome!r}")
+        self.total, self._weight = ks.add_cycle_reward(self.total, self._weight, int(outcome),
+                                                       self._learner)
+        self.cycles += 1

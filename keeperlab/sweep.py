@@ -88,18 +88,22 @@ class Sweep:
     master_seed: int = 0
     rules: TrialRules = field(default_factory=TrialRules)
     convergence: Convergence = field(default_factory=Convergence)
+    code: str = ""  # what identifies the code in the store keys; "" for CODE_FINGERPRINT
 
     def __post_init__(self):
         StudySettings(strategies=("random",), episodes=self.episodes,
                       master_seed=self.master_seed)  # validates episodes and master_seed
+        if not isinstance(self.code, str):
+            raise ValueError(f"code must be a string, got {self.code!r}")
 
     def key(self, point):
         """The store key of a point: its fields, the sweep's settings, the code's version and
-        fingerprint."""
+        fingerprint (``code`` where given: a caller that identifies the code by what it
+        decides, as the ablation does)."""
         return {"point": point.as_dict(), "episodes": self.episodes,
                 "master_seed": self.master_seed, "rules": self.rules.to_dict(),
                 "convergence": asdict(self.convergence), "keeperlab": __version__,
-                "code": CODE_FINGERPRINT}
+                "code": self.code or CODE_FINGERPRINT}
 
 
 def grid(strategies, seeds, **axes):

@@ -2,12 +2,14 @@
 statistics, a small run resumed from its store, and the baseline being the study's keeper."""
 
 import json
+import shutil
 
 import numpy as np
 import pandas as pd
 import pytest
 
 from keeperlab import ablation
+from keeperlab import sweep as sweep_module
 from keeperlab.experiments import StudySettings, run_experiment, train_one
 from keeperlab.sweep import Point, ResultStore, run_point
 
@@ -85,6 +87,30 @@ def test_a_rerun_reuses_the_store_and_prunes_foreign_files(tiny_run):
     assert len(list(store.glob("*.json"))) == len(first.rows)
 
 
+def test_the_store_is_keyed_by_decisions_not_by_source(tiny_run, monkeypatch, tmp_path):
+    original, first = tiny_run
+    store = shutil.copytree(original, tmp_path / "store")
+    monkeypatch.setattr("keeperlab.sweep.CODE_FINGERPRINT", "edited-but-same-decisions")
+    same = ablation.run_ablation(TINY, store)
+    assert same.computed == 0
+    monkeypatch.setattr(ablation, "decision_fingerprint", lambda readings: "decisions:other")
+    changed = ablation.run_ablation(TINY, store)
+    assert changed.reused == 0 and changed.computed == len(first.rows)
+
+
+def test_the_decision_fingerprint_sees_a_changed_decision(monkeypatch):
+    readings = [ablation.factor_readings()[0]]
+    before = ablation.decision_fingerprint(readings)
+    assert ablation.decision_fingerprint(readings) == before
+    real = sweep_module.evaluate
+
+    def exploring(keeper, episodes, seed, rules, learn=False, epsilon=None):
+        return real(keeper, episodes, seed, rules, learn=learn, epsilon=0.3)  # other decisions
+
+    monkeypatch.setattr(sweep_module, "evaluate", exploring)
+    assert ablation.decision_fingerprint(readings) != before
+
+
 def test_summary_has_a_row_per_reading_with_its_tests(tiny_run):
     _, result = tiny_run
     summary = result.summary
@@ -135,3 +161,32 @@ def test_settings_that_do_not_apply_are_errors():
         ablation.reading("representation", "x", offsets="spiral")
     with pytest.raises(ValueError, match="experiments"):
         ablation.AblationSettings(experiments=0)
+
+
+def _blocks(series, keeper, successes):
+    rows = []
+    for seed, k in enumerate(successes, 1):
+        rows += [{"keeper": keeper, "series": series, "seed": seed, "trial": t + 1,
+                  "outcome": "CAPTURED_BY_DEFENSE" if t < k else "GOAL",
+                  "complete_block": True} for t in range(50)]
+    return rows
+
+
+def test_real_server_points_are_read_from_their_series(tiny_run):
+    from keeperlab.reference.series import sarsa_folders
+
+    _, result = tiny_run
+    points = ablation.real_server_points(result.summary)
+    name, settings = points[1]
+    train, evaluation = sarsa_folders(1, settings)
+    trials = pd.DataFrame(_blocks("random", "random", [8, 9, 10])
+                          + _blocks(evaluation, "sarsa", [20, 30])
+                          + _blocks(train, "sarsa", [5, 5, 5])
+                          + _blocks("sarsa-eval-1", "sarsa", [1, 1]))
+    real = ablation.real_server(result.summary, trials)
+    assert set(real) == {points[0][0], name}  # the baseline's series and this point's
+    assert real[name]["success_rate"] == 0.5 and real[name]["training_episodes"] == 150
+    assert real[name]["trainings"] == 1 and real[name]["study2_claim"] != "not reproduced"
+    assert real[points[0][0]]["success_rate"] == 0.02
+    text = ablation.report_markdown(result, real)
+    assert "| " + name in text and "**Pending**: *" + points[2][0] in text

@@ -3,6 +3,7 @@
 
 import math
 
+import numba
 import numpy as np
 import pytest
 from builders import make_state
@@ -118,3 +119,26 @@ def test_a_goalie_reaches_with_its_catchable_area_in_its_penalty_area():
     box = make_state(ball=(45.0, 0.0), attacker=(46.9, 0.0, 180.0), keeper=(30.0, 0.0, 0.0))
     assert intercept.player_reach_cycle(box, S.ATTACKER, True, S.KEEPER) == 1
     assert intercept.player_reach_cycle(box, S.ATTACKER, False, S.KEEPER) == 2
+
+
+@numba.njit
+def _inline_powers(n):
+    """The decay powers as a kernel writes them inline: to an integer and to a float power."""
+    out = np.empty((3, n))
+    for k in range(n):
+        out[0, k] = C.PLAYER_DECAY**k
+        c = float(k)
+        out[1, k] = C.PLAYER_DECAY**c
+        out[2, k] = C.BALL_DECAY**c
+    return out
+
+
+def test_decay_power_lookups_give_the_bits_of_the_inline_powers():
+    n = intercept.TRAVEL_TABLE_CYCLES + 20  # past the tables too
+    expected = _inline_powers(n)
+    for k in range(n):
+        assert intercept.player_decay_power(k) == expected[0, k]
+        assert intercept.player_decay_power_of(float(k)) == expected[1, k]
+        assert intercept.ball_decay_power_of(float(k)) == expected[2, k]
+    # numba's integer power multiplies, pow does not: the two tables must not be mixed up
+    assert not np.array_equal(expected[0], expected[1]) or numba.config.DISABLE_JIT

@@ -19,6 +19,7 @@ from keeperlab.sarsa import (
     Convergence,
     OnlineSarsa,
     SarsaKeeper,
+    SarsaParams,
     convergence_point,
     evaluate,
     train,
@@ -94,10 +95,11 @@ def test_the_agent_sees_keeperlabs_six_variables_in_hfos_features():
     assert x == pytest.approx(-state[S.KEEPER + S.PX], abs=1e-4)
 
 
-def _online_run(seed, episodes):
-    """keeperlab's learner driven cycle by cycle through Trial, as on the real server: its
-    first decision after HFO's NOOP steps, each on what the keeper perceives."""
-    keeper = SarsaKeeper()
+def _online_run(seed, episodes, params):
+    """keeperlab's learner driven cycle by cycle through Trial, as the real-server agent
+    drives it: its first decision after HFO's NOOP steps, each on what the keeper perceives,
+    each action held for the learner's interval with its reward summed cycle by cycle."""
+    keeper = SarsaKeeper(params=params)
     trial = Trial(seed=seed)
     learner = OnlineSarsa(keeper, learn=True, rng=trial._policy)
     obs = np.zeros(6)
@@ -109,23 +111,53 @@ def _online_run(seed, episodes):
             trial.step(KeeperAction.NOOP)
         ks.keeper_observation(trial._state, trial._rules, obs)
         action = learner.start(obs)
-        while True:
-            outcome = trial.step(KeeperAction(action))
+        while action is not None:
+            reward = learner.reward()
+            for _ in range(learner.interval):
+                outcome = trial.step(KeeperAction(action))
+                reward.add(int(outcome))
+                if outcome is not Outcome.IN_GAME:
+                    break
             if outcome is not Outcome.IN_GAME:
-                learner.step(-1.0 if outcome is Outcome.GOAL else 1.0, None)
                 outcomes.append(int(outcome))
-                break
-            ks.keeper_observation(trial._state, trial._rules, obs)
-            action = learner.step(0.0, obs)
+                action = learner.step(reward.total, None, cycles=reward.cycles)
+            else:
+                ks.keeper_observation(trial._state, trial._rules, obs)
+                action = learner.step(reward.total, obs, cycles=reward.cycles)
     return keeper, outcomes
 
 
-def test_the_online_learner_is_the_simulators_learner():
-    keeper, outcomes = _online_run(seed=5, episodes=12)
-    reference = SarsaKeeper()
+@pytest.mark.parametrize("params", [
+    SarsaParams(),
+    SarsaParams(decision_interval=5, discount="cycle", reward="hfo_defense", cycle_cost=0.001),
+    SarsaParams(decision_interval=20)], ids=["paper", "interval-5-per-cycle-cost", "interval-20"])
+def test_the_online_learner_is_the_simulators_learner(params):
+    keeper, outcomes = _online_run(seed=5, episodes=12, params=params)
+    reference = SarsaKeeper(params=params)
     result = evaluate(reference, 12, seed=5, learn=True, epsilon=reference.params.epsilon)
     assert outcomes == result.outcomes.tolist()
     np.testing.assert_array_equal(keeper.weights, reference.weights)
+
+
+def test_a_decisions_reward_refuses_an_unknown_outcome():
+    reward = OnlineSarsa(SarsaKeeper(), rng=np.random.default_rng(0)).reward()
+    with pytest.raises(ValueError, match="outcome must be"):
+        reward.add(7)
+
+
+def test_settings_name_their_real_server_series():
+    assert series.sarsa_folders(2) == ("sarsa-train-2", "sarsa-eval-2")
+    assert series.sarsa_folders(1, {"discount": "cycle", "decision_interval": 5}) == (
+        "sarsa-decision_interval-5_discount-cycle-train-1",
+        "sarsa-decision_interval-5_discount-cycle-eval-1")
+    with pytest.raises(ValueError, match="folder name"):
+        series.settings_slug({"reward": "a/b"})
+
+
+def test_the_agent_refuses_bad_params():
+    with pytest.raises(SystemExit, match="--params"):
+        agent._params('{"decision_interval": 0}')
+    assert agent._params('{"decision_interval": 5}') == SarsaParams(decision_interval=5)
 
 
 def test_online_learner_checks_its_input():

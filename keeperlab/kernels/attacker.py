@@ -68,7 +68,8 @@ from .jit import kernel
 from .keeper_actions import goalie_control_radius, keeper_reach_for_opponent
 from .kick_table import max_speed_along, plan_kicks
 from .physics import kick_power_rate, kick_rate_at
-from .self_intercept import intercept_command, self_reach_cycle
+from .self_intercept import I_CYCLE, N_FIELDS, intercept_with, self_intercept
+from .self_intercept import MAX_CANDIDATES as INTERCEPT_CANDIDATES
 from .skills import (
     GO_TO_DIR_THRESHOLD,
     go_to_point,
@@ -241,10 +242,17 @@ def maybe_goalie_catch(state, p, angle, speed, length):
     +1 cycle when it turns) and dashes over (distance - 0.9 control) x 0.999 fit into the
     cycle (outside the area one cycle less). In the area a reach within one cycle more
     makes it "maybe"."""
-    k = KEEPER
     if goalie_ignored_by_shot(state, p, angle):
         return 0
     ux, uy = unit_deg(angle)
+    return goalie_catch_along(state, p, ux, uy, speed, length)
+
+
+@kernel
+def goalie_catch_along(state, p, ux, uy, speed, length):
+    """:func:`maybe_goalie_catch` for a shot along the unit vector (ux, uy) the goalie is not
+    left out of (the shoot generator tests that once per target, not once per speed)."""
+    k = KEEPER
     gx = state[k + PX] - state[BX]
     gy = state[k + PY] - state[BY]
     along = gx * ux + gy * uy
@@ -371,8 +379,16 @@ def best_shot(state, p):
         speed = min(speed, BALL_SPEED_MAX)
         delta = abs(normalize_deg(angle - goalie_dir))
         y_rate = _y_rate(length, ty)
+        ignored = goalie_ignored_by_shot(state, p, angle)
+        ux, uy = unit_deg(angle)
+        # the most a course of this target scores without the one-kick bonus, in the score's
+        # own arithmetic: past the one-kick speed no faster course can beat a better best
+        late_bound = max((1.0 + 100.0 + 100.0) * (_goalie_rate(delta, 1.0) * y_rate),
+                         (1.0 + 100.0) * (_goalie_rate(delta, 10.0) * y_rate))
         while True:
-            reach = maybe_goalie_catch(state, p, angle, speed, length)
+            if speed > one + 0.001 and late_bound < best:
+                break
+            reach = 0 if ignored else goalie_catch_along(state, p, ux, uy, speed, length)
             if reach < 2:
                 never = reach == 0
                 score = 1.0 + 100.0  # no field opponent in 1v1 reaches it
@@ -563,16 +579,16 @@ def self_pass_goalie_first(state, p, tx, ty, step):
 
 
 @kernel
-def goalie_controls_next(state, bx, by):
+def goalie_controls_next(state, bx, by, ux, uy):
     """``SelfPassGenerator::canKick``'s opponent test: the goalie could control the ball at
-    (bx, by) next cycle, standing (control + 0.1) or after one dash along its body."""
+    (bx, by) next cycle, standing (control + 0.1) or after one dash along its body, whose
+    unit vector is (ux, uy)."""
     k = KEEPER
     control = goalie_control_radius(bx, by)
     nx = state[k + PX] + state[k + PVX]
     ny = state[k + PY] + state[k + PVY]
     if math.hypot(bx - nx, by - ny) < control + 0.1:
         return True
-    ux, uy = unit_deg(state[k + BODY])
     return math.hypot(bx - nx - MAX_DASH_ACCEL * ux, by - ny - MAX_DASH_ACCEL * uy) < control
 
 
@@ -700,6 +716,7 @@ def self_passes(state, p, cache, out, n):
     x = state[BX]
     max_dash = 13 if x < 10.0 else (15 if x < 20.0 else SELF_PASS_MAX_DASH)
     max_turn = MAX_MOMENT / (1.0 + INERTIA_MOMENT * slowed)
+    gux, guy = unit_deg(state[KEEPER + BODY])
     for i in range(SELF_PASS_DIRECTIONS):
         offset = normalize_deg(360.0 * i / SELF_PASS_DIRECTIONS)
         turns = 0
@@ -729,7 +746,7 @@ def self_passes(state, p, cache, out, n):
             next_gap = math.hypot(state[BX] + vx - cache[0, 0], state[BY] + vy - cache[0, 1])
             if (reachable
                     and next_gap >= KICK_COLLISION_DISTANCE
-                    and not goalie_controls_next(state, state[BX] + vx, state[BY] + vy)
+                    and not goalie_controls_next(state, state[BX] + vx, state[BY] + vy, gux, guy)
                     and not self_pass_goalie_first(state, p, tx, ty, cycles)):
                 found += 1
                 n = _add(out, n, state_value(state, tx, ty), vx, vy, tx, ty, turns, dashes,
@@ -1102,7 +1119,6 @@ def attacker_command(state, command):
     if kickable and do_shoot(state, p, command):
         state[INTENTION] = NO_INTENTION
         return DECISION_SHOOT
-    out = np.empty((MAX_CANDIDATES if kickable else 1, 9))
     if state[INTENTION] == INTENTION_TURN:
         state[INTENTION] = NO_INTENTION
         if kickable:
@@ -1112,6 +1128,7 @@ def attacker_command(state, command):
     if state[INTENTION] == INTENTION_DRIBBLE:
         if not dribble_intention_ends(state, p):
             if kickable and state[INT_TURNS] <= 0:
+                out = np.empty((MAX_CANDIDATES, 9))
                 row = chain_search(state, p, True, state[INT_TX], state[INT_TY], out)
                 if row != -2:
                     state[INTENTION] = NO_INTENTION
@@ -1126,11 +1143,16 @@ def attacker_command(state, command):
             return queued_dash(state, p, command)
         state[INTENTION] = NO_INTENTION
     if kickable:
+        out = np.empty((MAX_CANDIDATES, 9))
         return execute_chain(state, p, chain_search(state, p, False, 0.0, 0.0, out), out, command)
-    self_min = self_reach_cycle(state, p, False, -PITCH_HALF_LENGTH)
+    # the reach cycle is the first candidate's (the ball is not kickable): one search serves
+    # both it and the interception
+    reach = np.empty((INTERCEPT_CANDIDATES, N_FIELDS))
+    n = self_intercept(state, p, False, -PITCH_HALF_LENGTH, reach)
+    self_min = int(reach[0, I_CYCLE])
     opp_min = keeper_reach_for_opponent(state)
     if self_min <= 3 or self_min < opp_min + 3:
-        intercept_command(state, p, False, -PITCH_HALF_LENGTH, opp_min, command)
+        intercept_with(state, p, False, -PITCH_HALF_LENGTH, opp_min, reach, n, command)
         return DECISION_INTERCEPT
     tx, ty = ball_rest_position(state)
     if not go_to_point(state, p, tx, ty, KICKABLE_AREA, normal_dash_power(state, p, False),

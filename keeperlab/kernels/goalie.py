@@ -363,7 +363,7 @@ def chase_ball(state, self_min, opp_min, command):
     margin = penalty_threshold(state)
     px, py = intercept_point_own(state, self_min)
     if -53.5 < px < PENALTY_LINE_X - margin and abs(py) < PENALTY_AREA_HALF_WIDTH - margin:
-        keeper_intercept_at(state, self_min, command)
+        keeper_intercept_at(state, opp_min, command)
         return
     kx, ky = keeper_own(state)
     bx, by = ball_own(state)
@@ -378,12 +378,12 @@ def chase_ball(state, self_min, opp_min, command):
     opponent_kicks = attacker_can_kick(state)
     if (not valid or line_distance < 1.04 or abs(iy) > DANGER_BOX_HALF_WIDTH) and not opponent_kicks:
         if self_min <= opp_min + 2 and px > -54.5:
-            keeper_intercept_at(state, self_min, command)
+            keeper_intercept_at(state, opp_min, command)
         else:
             catch_point_move(state, bx, by, command)
         return
     if not valid or abs(kx) > 53.8 or kx > -37.3 or abs(iy) > 18.86:
-        keeper_intercept_at(state, self_min, command)
+        keeper_intercept_at(state, opp_min, command)
         return
     ix, iy_inertia = own(*inertia_final_point(state, K))
     if math.hypot(ix - kx, iy_inertia - iy) < max(0.5, 0.2 + 0.1 * ball_distance(state)):

@@ -77,6 +77,54 @@ def player_travel_factor(n):
 
 
 @kernel
+def _int_powers(decay, size):
+    """decay ** k for k = 0..size-1 as the kernels compute a float to an integer power
+    (numba multiplies; pow gives other last bits), so a lookup is the expression's value."""
+    out = np.empty(size)
+    for k in range(size):
+        out[k] = decay**k
+    return out
+
+
+@kernel
+def _float_powers(decay, size):
+    """decay ** k for k = 0.0, 1.0, ... as the kernels compute a float to a float power."""
+    out = np.empty(size)
+    for k in range(size):
+        out[k] = decay ** float(k)
+    return out
+
+
+PLAYER_DECAY_INT_POWERS = _int_powers(PLAYER_DECAY, TRAVEL_TABLE_CYCLES + 1)
+PLAYER_DECAY_FLOAT_POWERS = _float_powers(PLAYER_DECAY, TRAVEL_TABLE_CYCLES + 1)
+BALL_DECAY_FLOAT_POWERS = _float_powers(BALL_DECAY, TRAVEL_TABLE_CYCLES + 1)
+
+
+@kernel
+def player_decay_power(n):
+    """PLAYER_DECAY ** n for an integer n >= 0, bit for bit."""
+    if n <= TRAVEL_TABLE_CYCLES:
+        return PLAYER_DECAY_INT_POWERS[n]
+    return PLAYER_DECAY**n
+
+
+@kernel
+def player_decay_power_of(c):
+    """PLAYER_DECAY ** c for a float c (a whole number of cycles), bit for bit."""
+    if 0.0 <= c <= TRAVEL_TABLE_CYCLES and c == math.floor(c):
+        return PLAYER_DECAY_FLOAT_POWERS[int(c)]
+    return PLAYER_DECAY**c
+
+
+@kernel
+def ball_decay_power_of(c):
+    """BALL_DECAY ** c for a float c (a whole number of cycles), bit for bit."""
+    if 0.0 <= c <= TRAVEL_TABLE_CYCLES and c == math.floor(c):
+        return BALL_DECAY_FLOAT_POWERS[int(c)]
+    return BALL_DECAY**c
+
+
+@kernel
 def ball_position_after(state, n):
     """Ball position after ``n`` cycles without kicks, noise or collisions."""
     f = ball_travel_factor(n)

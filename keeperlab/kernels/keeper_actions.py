@@ -97,15 +97,16 @@ def try_tackle(state, p, command):
 @kernel
 def keeper_intercept(state, command):
     """``Body_Intercept2009`` for the keeper."""
-    keeper_intercept_at(state, keeper_self_min(state), command)
+    keeper_intercept_at(state, attacker_reach(state), command)
 
 
 @kernel
-def keeper_intercept_at(state, self_min, command):
-    """``Body_Intercept2009`` for the keeper whose reach cycle ``self_min`` is known. With the
-    ball within 2 m of it and kickable by the attacker, and the attacker's next position
-    farther from the goal than the keeper's, the keeper runs at the attacker's next position;
-    otherwise it intercepts the ball."""
+def keeper_intercept_at(state, opp_min, command):
+    """``Body_Intercept2009`` for the keeper, the attacker's reach cycle ``opp_min`` (as the
+    keeper predicts it, :func:`attacker_reach`) known. With the ball within 2 m of it and
+    kickable by the attacker, and the attacker's next position farther from the goal than
+    the keeper's, the keeper runs at the attacker's next position; otherwise it intercepts
+    the ball."""
     k = KEEPER
     ball_d = math.hypot(state[BX] - state[k + PX], state[BY] - state[k + PY])
     if ball_d < BLOCK_BALL_DISTANCE and attacker_can_kick(state):
@@ -119,7 +120,7 @@ def keeper_intercept_at(state, self_min, command):
                 return
             turn_to_point(state, k, state[BX], state[BY], command)
             return
-    intercept_command(state, k, True, PITCH_HALF_LENGTH, attacker_reach(state), command)
+    intercept_command(state, k, True, PITCH_HALF_LENGTH, opp_min, command)
 
 
 @kernel
@@ -129,8 +130,9 @@ def keeper_move(state, command):
     if try_tackle(state, k, command):
         return
     self_min = keeper_self_min(state)
-    if self_min <= INTERCEPT_MARGIN_CYCLES or self_min < attacker_reach(state) + INTERCEPT_MARGIN_CYCLES:
-        keeper_intercept_at(state, self_min, command)
+    opp_min = attacker_reach(state)
+    if self_min <= INTERCEPT_MARGIN_CYCLES or self_min < opp_min + INTERCEPT_MARGIN_CYCLES:
+        keeper_intercept_at(state, opp_min, command)
         return
     ball_d = math.hypot(state[BX] - state[k + PX], state[BY] - state[k + PY])
     tolerance = max(1.0, 0.1 * ball_d)

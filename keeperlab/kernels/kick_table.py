@@ -126,6 +126,14 @@ def _score(speed, first_speed, allowed, kicks, first_power, last_power, penalty)
 
 
 @kernel
+def _three_kick_bound(first_power, penalty):
+    """The highest score a three-kick sequence with this first kick and first interference
+    penalty can get: :func:`_score` without its other (non-negative) deductions, computed in
+    the same order, so that no such sequence's score exceeds it (rounding is monotone)."""
+    return (1000.0 - penalty) - 200.0 - 0.5 * first_power
+
+
+@kernel
 def plan_kicks(state, p, angle, first_speed, allowed, max_kicks):
     """The best sequence of at most ``max_kicks`` kicks sending the ball along ``angle``
     (deg) at ``first_speed`` (m/cycle): (score, speed reached, kicks, velocity the ball must
@@ -141,6 +149,16 @@ def plan_kicks(state, p, angle, first_speed, allowed, max_kicks):
     best_vx, best_vy = ux * speed, uy * speed
     if max_kicks < 2 or speed >= first_speed - 1e-9:
         return best, best_speed, best_kicks, best_vx, best_vy
+    # the sub-targets two cycles ahead and the goalie's interference there do not depend on
+    # the first kick: computed once, not once per first sub-target
+    x2s = np.empty(N_STATES)
+    y2s = np.empty(N_STATES)
+    rate2s = np.empty(N_STATES)
+    pen2s = np.empty(N_STATES)
+    if max_kicks >= 3:
+        for j in range(N_STATES):
+            x2s[j], y2s[j], rate2s[j] = _sub_target(state, p, j, 2)
+            pen2s[j] = _interference(state, x2s[j], y2s[j], 2)
     for i in range(N_STATES):
         x1, y1, rate1 = _sub_target(state, p, i, 1)
         v1x, v1y = x1 - state[BX], y1 - state[BY]
@@ -157,17 +175,17 @@ def plan_kicks(state, p, angle, first_speed, allowed, max_kicks):
         score = _score(speed, first_speed, allowed, 2, p1, p2, pen1)
         if score > best:
             best, best_speed, best_kicks, best_vx, best_vy = score, speed, 2, v1x, v1y
-        if max_kicks < 3:
-            continue
+        if max_kicks < 3 or _three_kick_bound(p1, pen1) <= best:
+            continue  # no sequence through sub-target i can beat the best
         # three kicks: sub-target i, then j
         for j in range(N_STATES):
-            x2, y2, rate2 = _sub_target(state, p, j, 2)
+            pen2 = pen2s[j]
+            if pen2 < 0.0:
+                continue
+            x2, y2, rate2 = x2s[j], y2s[j], rate2s[j]
             v2x, v2y = x2 - x1, y2 - y1
             a2 = math.hypot(v2x - in_x, v2y - in_y)
             if a2 > rate1 or math.hypot(v2x, v2y) > BALL_SPEED_MAX:
-                continue
-            pen2 = _interference(state, x2, y2, 2)
-            if pen2 < 0.0:
                 continue
             in2x, in2y = v2x * BALL_DECAY, v2y * BALL_DECAY
             speed, p3 = _last_kick(in2x, in2y, rate2, ux, uy, first_speed)

@@ -227,17 +227,28 @@ def play_decision(state, rules, action, learner, world_rng, commands, decisions)
     the decision's reward R)."""
     outcome = IN_GAME
     total = 0.0
-    weight = 1.0  # gamma^j for the j-th cycle with a per-cycle discount, else 1
+    weight = 1.0
     played = 0
     for _ in range(int(learner[INTERVAL])):
         outcome = step_cycle(state, rules, action, world_rng, commands, decisions)
         played += 1
-        total += weight * (terminal_reward(outcome, int(learner[REWARD])) - learner[CYCLE_COST])
+        total, weight = add_cycle_reward(total, weight, outcome, learner)
         if outcome != IN_GAME:
             break
-        if learner[DISCOUNT] == PER_CYCLE:
-            weight *= learner[GAMMA]
     return outcome, played, total
+
+
+@kernel
+def add_cycle_reward(total, weight, outcome, learner):
+    """A decision's reward so far ``total`` with the cycle that ended in ``outcome`` added,
+    weighted by ``weight`` (gamma^j for the decision's j-th cycle with a per-cycle discount,
+    else 1; start at 1). Returns (total, the next cycle's weight). Both the simulator and
+    keeperlab's learner on the real server (:class:`keeperlab.sarsa.DecisionReward`) sum a
+    held decision's reward with it."""
+    total += weight * (terminal_reward(outcome, int(learner[REWARD])) - learner[CYCLE_COST])
+    if learner[DISCOUNT] == PER_CYCLE:
+        weight *= learner[GAMMA]
+    return total, weight
 
 
 @kernel

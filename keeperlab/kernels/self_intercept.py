@@ -55,9 +55,12 @@ from . import commands as cmd
 from .geometry import direction_deg, normalize_deg, unit_deg
 from .intercept import (
     DASH_TABLE,
+    ball_decay_power_of,
     ball_rest_position,
     ball_travel_factor,
     cycles_to_reach_distance,
+    player_decay_power,
+    player_decay_power_of,
     player_travel_factor,
 )
 from .jit import kernel
@@ -122,19 +125,18 @@ def _turns_needed(angle, speed, margin):
 
 
 @kernel
-def _after_dashes(state, p, turns, dashes, heading, power):
+def _after_dashes(state, p, turns, dashes, ux, uy, power):
     """The player's position after ``turns`` cycles of coasting and ``dashes`` dashes of
-    ``power`` along ``heading`` (deg; negative power dashes backward). Powers are cut to keep
-    stamina above the recovery threshold. With stamina to spare the dashes are the dash
-    table's (closed form: full power never reaches the speed cap)."""
+    ``power`` along the body's unit vector (ux, uy) (negative power dashes backward). Powers
+    are cut to keep stamina above the recovery threshold. With stamina to spare the dashes
+    are the dash table's (closed form: full power never reaches the speed cap)."""
     x, y = state[p + PX], state[p + PY]
     vx, vy = state[p + PVX], state[p + PVY]
     stamina = state[p + STAMINA]
     cost = power if power > 0.0 else -2.0 * power
-    ux, uy = unit_deg(heading)
     if stamina - STAMINA_SAFETY >= cost * dashes and abs(power) >= MAX_POWER:
         coast = player_travel_factor(turns)
-        slowed = PLAYER_DECAY**turns
+        slowed = player_decay_power(turns)
         f = coast + slowed * player_travel_factor(dashes)
         run = DASH_TABLE[dashes] * state[p + EFFORT] * (1.0 if power > 0.0 else -1.0)
         return x + vx * f + run * ux, y + vy * f + run * uy
@@ -209,6 +211,7 @@ def self_intercept(state, p, goalie, toward_goal, out, first_only=False):
     if first_only and n > 0:
         return n
     # more cycles
+    body_x, body_y = unit_deg(body)  # the dash direction of candidates that do not turn
     first = 0
     for cycle in range(2, MAX_CYCLE + 1):
         if first > 0 and cycle > first + SEARCH_AFTER_FIRST:
@@ -221,7 +224,7 @@ def self_intercept(state, p, goalie, toward_goal, out, first_only=False):
         control = control_radius(bx, by, goalie)
         if math.hypot(bx - px, by - py) > control + cycle * PLAYER_REAL_SPEED_MAX:
             continue  # too far ever to reach (self_intercept_v13.cpp:922, 1854)
-        pf = (1.0 - PLAYER_DECAY**cycle) / (1.0 - PLAYER_DECAY)
+        pf = (1.0 - player_decay_power(cycle)) / (1.0 - PLAYER_DECAY)
         ix, iy = px + pvx * pf, py + pvy * pf
         d = math.hypot(bx - ix, by - iy)
         long_step = cycle > SHORT_STEPS
@@ -263,9 +266,10 @@ def self_intercept(state, p, goalie, toward_goal, out, first_only=False):
                 continue
             # the body while dashing: as it is, or turned to face (back: turn its back to) it
             dash_body = body if turns == 0 else (target if not back else target + 180.0)
-            sx, sy = _after_dashes(state, p, turns, cycle - turns, dash_body, power)
+            hx, hy = (body_x, body_y) if turns == 0 else unit_deg(dash_body)
+            sx, sy = _after_dashes(state, p, turns, cycle - turns, hx, hy, power)
             gap = math.hypot(bx - sx, by - sy)
-            ux, uy = unit_deg(dash_body if not back else dash_body + 180.0)
+            ux, uy = (hx, hy) if not back else unit_deg(dash_body + 180.0)
             if long_step:
                 # the long step's run-over test is along the dash line only: "it is not
                 # necessary to consider about Y difference" (self_intercept_v13.cpp:2398-2403)
@@ -358,8 +362,8 @@ def best_intercept(state, p, goalie, toward_goal, opp_min, out, n):
                     aggressive, aggressive_score = i, score
         if cycle >= opp_min * OPPONENT_RATE:
             continue
-        ball_vx = state[BVX] * BALL_DECAY ** cycle
-        ball_vy = state[BVY] * BALL_DECAY ** cycle
+        ball_vx = state[BVX] * ball_decay_power_of(cycle)
+        ball_vy = state[BVY] * ball_decay_power_of(cycle)
         ball_speed = math.hypot(ball_vx, ball_vy)
         if no_turn:
             if noturn < 0:
@@ -369,7 +373,7 @@ def best_intercept(state, p, goalie, toward_goal, opp_min, out, n):
             if score > forward_score:
                 forward, forward_score = i, score
         else:
-            pf = (1.0 - PLAYER_DECAY**cycle) / (1.0 - PLAYER_DECAY)
+            pf = (1.0 - player_decay_power_of(cycle)) / (1.0 - PLAYER_DECAY)
             ix = state[p + PX] + state[p + PVX] * pf
             iy = state[p + PY] + state[p + PVY] * pf
             d2 = (bx - ix) ** 2 + (by - iy) ** 2
@@ -417,6 +421,13 @@ def intercept_command(state, p, goalie, toward_goal, opp_min, command):
     interception needs almost no dash. Returns the reach cycle used."""
     out = np.empty((MAX_CANDIDATES, N_FIELDS))
     n = self_intercept(state, p, goalie, toward_goal, out)
+    return intercept_with(state, p, goalie, toward_goal, opp_min, out, n, command)
+
+
+@kernel
+def intercept_with(state, p, goalie, toward_goal, opp_min, out, n, command):
+    """:func:`intercept_command` with the candidates ``out[:n]`` of :func:`self_intercept`
+    already found (a caller that needed the reach cycle first searches once)."""
     i = best_intercept(state, p, goalie, toward_goal, opp_min, out, n)
     cycle = int(out[i, I_CYCLE])
     if out[i, I_FINAL] > 0.0:

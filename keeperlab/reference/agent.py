@@ -7,7 +7,8 @@ Policies (``--policy``):
 - ``random``: MOVE or INTERCEPT with probability 1/2 each, drawn every cycle from
   ``numpy.random.default_rng(seed)``;
 - ``sarsa``: keeperlab's Sarsa(lambda) learner (:class:`keeperlab.sarsa.OnlineSarsa`) on the
-  six state variables read from HFO's features, learning (``--learn``) or greedy. Its keeper
+  six state variables read from HFO's features, learning (``--learn``) or greedy, with the
+  settings of ``--params`` (its decision interval: each action held that many cycles). Its keeper
   is checkpointed after every finished trial while learning (``--checkpoint``), so a block
   that the server stalls in loses at most the trial in progress, and the next launch goes on
   from there; without ``--learn`` the checkpoint is only read.
@@ -60,11 +61,18 @@ def observation(features):
     return np.array([features[i] for i in OBSERVATION], dtype=float)
 
 
-def reward_of(status, hfo):
-    """The paper's reward: +1 for a save, -1 for a goal, 0 while in play."""
-    if status == hfo.IN_GAME:
-        return 0.0
-    return -1.0 if status == hfo.GOAL else 1.0
+def outcome_of(status, hfo):
+    """keeperlab's outcome code (:data:`keeperlab.kernels.referee.OUTCOME_NAMES`) of an HFO
+    status; the learner's reward comes from it as in the simulator
+    (:class:`keeperlab.sarsa.DecisionReward`)."""
+    from ..kernels.referee import OUTCOME_NAMES
+
+    names = {hfo.IN_GAME: "IN_GAME", hfo.GOAL: "GOAL",
+             hfo.CAPTURED_BY_DEFENSE: "CAPTURED_BY_DEFENSE",
+             hfo.OUT_OF_BOUNDS: "OUT_OF_BOUNDS", hfo.OUT_OF_TIME: "OUT_OF_TIME"}
+    if status not in names:
+        raise ValueError(f"status {status!r} is not the end of a cycle in play")
+    return OUTCOME_NAMES.index(names[status])
 
 
 def _trace_row(trial, step, action, features):
@@ -90,17 +98,22 @@ class Checkpoint:
         self.path = Path(path)
         self.meta_path = self.path.with_name(self.path.name + ".json")
 
-    def load(self, seed, resume):
+    def load(self, seed, resume, params=None):
         """The keeper, its generator and the trials played. ``resume`` (a training) goes on
-        with the generator's saved state; otherwise the generator starts from ``seed``."""
-        from ..sarsa import SarsaKeeper
+        with the generator's saved state; otherwise the generator starts from ``seed``. A new
+        keeper learns with ``params`` (a :class:`keeperlab.sarsa.SarsaParams`, default the
+        paper's); a saved one must have been made with them."""
+        from ..sarsa import SarsaKeeper, SarsaParams
 
         rng = np.random.default_rng(seed)
         if not self.path.exists():
             if not resume:
                 raise SystemExit(f"--checkpoint {self.path}: no such keeper")
-            return SarsaKeeper(), rng, 0
+            return SarsaKeeper(params=params or SarsaParams()), rng, 0
         keeper = SarsaKeeper.load(self.path)
+        if params is not None and keeper.params != params:
+            raise SystemExit(f"--params: the keeper in {self.path} learns with "
+                             f"{keeper.params}, not {params}")
         if not resume:
             return keeper, rng, 0
         meta = json.loads(self.meta_path.read_text())
@@ -126,10 +139,25 @@ def build_parser():
     ap.add_argument("--trace", default=None, help="per-step CSV")
     ap.add_argument("--checkpoint", default=None, help="sarsa: the keeper file (.npz)")
     ap.add_argument("--learn", action="store_true", help="sarsa: learn while playing")
+    ap.add_argument("--params", default=None,
+                    help="sarsa: the learner's settings as JSON, SarsaParams fields (default: "
+                         "the paper's; a saved keeper keeps its own)")
     ap.add_argument("--epsilon", type=float, default=None,
                     help="sarsa: exploration rate (default: the keeper's own when learning, "
                          "0 when not)")
     return ap
+
+
+def _params(text):
+    """``--params``: SarsaParams from JSON (None when not given)."""
+    if text is None:
+        return None
+    from ..sarsa import SarsaParams
+
+    try:
+        return SarsaParams(**json.loads(text))
+    except (ValueError, TypeError) as error:
+        raise SystemExit(f"--params: {error}") from None
 
 
 def main(argv=None):
@@ -153,7 +181,7 @@ def main(argv=None):
         from ..sarsa import OnlineSarsa
 
         checkpoint = Checkpoint(a.checkpoint)
-        keeper, rng, done = checkpoint.load(a.seed, resume=a.learn)
+        keeper, rng, done = checkpoint.load(a.seed, resume=a.learn, params=_params(a.params))
         epsilon = a.epsilon if a.epsilon is not None else (None if a.learn else 0.0)
         learner = OnlineSarsa(keeper, learn=a.learn, epsilon=epsilon, rng=rng)
 
@@ -179,19 +207,29 @@ def main(argv=None):
                 choice = {"move": 0, "intercept": 1}.get(a.policy)
                 if choice is None:
                     choice = 0 if rng.random() < 0.5 else 1
-            counts[choice] += 1
-            if steps_out:
-                steps_out.writerow(_trace_row(trial, step, names[actions[choice]], features))
-            env.act(actions[choice])
-            status = env.step()
-            step += 1
+            reward = learner.reward() if learner is not None else None
+            # a learner's decision holds its action for its interval (fewer at a trial's end)
+            for _ in range(learner.interval if learner is not None else 1):
+                counts[choice] += 1
+                if steps_out:
+                    steps_out.writerow(_trace_row(trial, step, names[actions[choice]],
+                                                  features))
+                env.act(actions[choice])
+                status = env.step()
+                step += 1
+                if status == hfo.SERVER_DOWN:
+                    break
+                features = env.getState()
+                if reward is not None:
+                    reward.add(outcome_of(status, hfo))
+                if status != hfo.IN_GAME:
+                    break
             if status == hfo.SERVER_DOWN:
                 break
-            features = env.getState()
             if learner is not None:
                 terminal = status != hfo.IN_GAME
-                choice = learner.step(reward_of(status, hfo),
-                                      None if terminal else observation(features))
+                choice = learner.step(reward.total, None if terminal else observation(features),
+                                      cycles=reward.cycles)
         if status == hfo.SERVER_DOWN:
             break  # cut short by the server going away: not a finished trial
         rows.writerow([trial, env.statusToString(status), step, counts[0], counts[1], a.policy,

@@ -121,11 +121,13 @@ def learner_outcomes(folder):
     return outcomes
 
 
-def train_sarsa(hfo_home, folder, seed, convergence=None, trials=100, stall_s=30.0, log=print):
+def train_sarsa(hfo_home, folder, seed, convergence=None, trials=100, stall_s=30.0, log=print,
+                params=None):
     """Train keeperlab's Sarsa keeper on the real server into ``folder`` (blocks of ``trials``
     trials, seeds ``1000 * seed + k``, the learner's generator seeded with ``seed``) until
     ``convergence`` holds on the trials the learner saw, or its ``max_episodes``. The keeper
-    is ``folder/keeper.npz``. Returns (episodes, converged)."""
+    is ``folder/keeper.npz``, learning with ``params`` (SarsaParams; default the paper's).
+    Returns (episodes, converged)."""
     from ..sarsa import Convergence, convergence_point
 
     convergence = convergence or Convergence()
@@ -144,7 +146,7 @@ def train_sarsa(hfo_home, folder, seed, convergence=None, trials=100, stall_s=30
             continue
         block = run_block(hfo_home, "sarsa", block_seed, trials, folder / f"seed{block_seed}",
                           stall_s=stall_s, agent_options=("--checkpoint", str(checkpoint),
-                                                          "--learn"))
+                                                          "--learn", *_params_option(params)))
         log(f"{folder.name} block {block_seed}: {block['trials_logged']}/{trials} trials, "
             f"{len(seen) + block['trials_logged']} so far, watchdog: {block['watchdog']}")
 
@@ -305,16 +307,40 @@ SARSA_TRAININGS = 3
 SARSA_TRAINING_TRIALS = 100  # trials per launch while training
 
 
-def sarsa_folders(training):
-    return f"sarsa-train-{training}", f"sarsa-eval-{training}"
+def _params_option(params):
+    from dataclasses import asdict
+
+    return () if params is None else ("--params", json.dumps(asdict(params), sort_keys=True))
 
 
-def run_sarsa(hfo_home, root, training, log=print, stall_s=30.0):
-    """Training ``training`` (1, 2, ...): learn to convergence, then 30 greedy blocks of 50
-    trials with learning off (seeds 2000 x training + k)."""
-    train_name, eval_name = sarsa_folders(training)
+def settings_slug(settings):
+    """A folder-name form of learner settings (an ablation reading's ``settings`` dict):
+    ``decision_interval-5_discount-cycle``; empty for the paper's settings."""
+    slug = "_".join(f"{key}-{settings[key]}" for key in sorted(settings))
+    if not re.fullmatch(r"[A-Za-z0-9_.\-]*", slug):
+        raise ValueError(f"settings {settings} do not make a folder name")
+    return slug
+
+
+def sarsa_folders(training, settings=None):
+    """The training and evaluation series (folder names) of training ``training`` with learner
+    ``settings`` (SarsaParams fields; none: the paper's)."""
+    slug = settings_slug(settings or {})
+    stem = f"sarsa-{slug}" if slug else "sarsa"
+    return f"{stem}-train-{training}", f"{stem}-eval-{training}"
+
+
+def run_sarsa(hfo_home, root, training, log=print, stall_s=30.0, settings=None):
+    """Training ``training`` (1, 2, ...): learn to convergence with learner ``settings``
+    (SarsaParams fields; none: the paper's), then 30 greedy blocks of 50 trials with learning
+    off (seeds 2000 x training + k)."""
+    from ..sarsa import SarsaParams
+
+    params = SarsaParams(**settings) if settings else None
+    train_name, eval_name = sarsa_folders(training, settings)
     episodes, converged = train_sarsa(hfo_home, Path(root) / train_name, training,
-                                      trials=SARSA_TRAINING_TRIALS, stall_s=stall_s, log=log)
+                                      trials=SARSA_TRAINING_TRIALS, stall_s=stall_s, log=log,
+                                      params=params)
     log(f"{train_name}: {episodes} episodes, converged: {converged}")
     checkpoint = Path(root) / train_name / "keeper.npz"
     return run_series(hfo_home, "sarsa", Path(root) / eval_name, blocks=30, trials=50,

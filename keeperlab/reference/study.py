@@ -20,6 +20,7 @@ import numpy as np
 from scipy import stats
 
 from ..validation import wilson
+from .series import sarsa_folders
 
 PERMUTATIONS = 100_000
 
@@ -126,23 +127,28 @@ def study1(trials, blocks=30, seed=0):
                                      "agent2d")}
 
 
-def sarsa_evaluations(trials):
-    """Per Sarsa training on the server: its greedy evaluation's successes per block and
-    success rate; trainings are the ``sarsa-eval-<k>`` series."""
+def sarsa_evaluations(trials, settings=None):
+    """Per Sarsa training on the server with learner ``settings`` (SarsaParams fields; none:
+    the paper's): its greedy evaluation's successes per block; trainings are the series
+    :func:`keeperlab.reference.series.sarsa_folders` names (``sarsa-eval-<k>`` for the
+    paper's settings)."""
+    stem = sarsa_folders(0, settings)[1][:-1]  # "...-eval-"
     out = {}
     for name in sorted(trials.series.unique()):
-        if name.startswith("sarsa-eval-"):
-            out[int(name.rsplit("-", 1)[1])] = block_successes(trials, "sarsa", series=name)
+        if name.startswith(stem) and name[len(stem):].isdigit():
+            out[int(name[len(stem):])] = block_successes(trials, "sarsa", series=name)
     return out
 
 
-def sarsa_trainings(trials):
-    """Per training: the trials the server logged while the keeper learned (in order)."""
+def sarsa_trainings(trials, settings=None):
+    """Per training with learner ``settings`` (as :func:`sarsa_evaluations`): the trials the
+    server logged while the keeper learned (in order)."""
+    stem = sarsa_folders(0, settings)[0][:-1]  # "...-train-"
     out = {}
     for name in sorted(trials.series.unique()):
-        if name.startswith("sarsa-train-"):
+        if name.startswith(stem) and name[len(stem):].isdigit():
             rows = trials[trials.series == name].sort_values(["seed", "trial"])
-            out[int(name.rsplit("-", 1)[1])] = rows.outcome.to_numpy()
+            out[int(name[len(stem):])] = rows.outcome.to_numpy()
     return out
 
 

@@ -1,0 +1,195 @@
+"""Issue 11's speed targets, each as a ratio in one run: this checkout against a previous
+version of keeperlab (a checkout given with ``--baseline``, e.g. a ``git worktree`` of the
+commit before the speed-up) and against the minimal kernel (:mod:`minimal_kernel`).
+
+    git worktree add --detach ../base c23282f
+    python benchmarks/bench_speed.py --baseline ../base [--episodes 1500] [--rounds 3] [--json]
+
+Each version runs in its own subprocess, with its own ``PYTHONPATH`` and numba cache (filled
+by a warm-up before any timing), one core, the two versions alternating round by round so
+that the machine's load falls on both alike; the best round counts. Measured per version:
+cycles/s of the Agent2D and the random keeper at full fidelity (the default rules), of
+Sarsa training (the paper's settings, until convergence), the time of a paper-sized study
+(30 experiments x 50 episodes x five strategies, one training per experiment), and the
+Gymnasium env steps/s (a single env, ``SyncVectorEnv`` of 8, and, where the version has
+it, the native vector env at N = 256).
+"""
+
+import argparse
+import hashlib
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+
+MEASURE = r"""
+import json, sys, time
+import numpy as np
+from keeperlab import simulate, Convergence
+from keeperlab.experiments import STRATEGIES, StudySettings, run_study
+
+episodes, study_experiments = int(sys.argv[1]), int(sys.argv[2])
+out = {}
+for keeper in ("agent2d", "random"):
+    r = simulate(keeper, episodes=episodes, seed=1)
+    out[keeper + "_cycles_per_second"] = r.cycles_per_second
+# train()'s own kernel call, for the trials' lengths train() does not return
+from keeperlab.kernels import sarsa as ks
+from keeperlab.rules import TrialRules
+from keeperlab.sarsa import SarsaKeeper
+from keeperlab.simulator import generators
+c = Convergence()
+for seed in (1, 2):  # the first loads the kernels
+    keeper = SarsaKeeper()
+    start = time.perf_counter()
+    _, cycles, _, played, _ = ks.sarsa_train(
+        TrialRules().to_array(), *keeper.kernel_args(), keeper.weights, keeper.params.to_array(),
+        c.max_episodes, c.window, float(c.tolerance), c.patience, c.min_episodes,
+        *generators(seed))
+    seconds = time.perf_counter() - start
+out["sarsa_training_cycles_per_second"] = float(cycles.sum() / seconds)
+out["sarsa_training_episodes"] = int(played)
+start = time.perf_counter()
+run_study(StudySettings(strategies=STRATEGIES, experiments=study_experiments, episodes=50))
+out["study_seconds"] = time.perf_counter() - start
+
+import gymnasium, keeperlab.envs
+def rate(envs, n, steps):
+    envs.reset(seed=0)
+    actions = np.ones(n, dtype=np.int64)
+    envs.step(actions)
+    start = time.perf_counter()
+    for _ in range(steps):
+        envs.step(actions)
+    return steps * n / (time.perf_counter() - start)
+env = gymnasium.make("keeperlab/Goalkeeper-v0")
+env.reset(seed=0)
+start = time.perf_counter()
+for _ in range(5000):
+    if env.step(1)[2]:
+        env.reset()
+out["single_env_steps_per_second"] = 5000 / (time.perf_counter() - start)
+out["sync_vector_8_steps_per_second"] = rate(
+    gymnasium.make_vec("keeperlab/Goalkeeper-v0", num_envs=8, vectorization_mode="sync"), 8, 600)
+if hasattr(keeperlab.envs, "GoalkeeperVectorEnv"):
+    out["native_vector_256_steps_per_second"] = rate(
+        gymnasium.make_vec("keeperlab/Goalkeeper-v0", num_envs=256,
+                           vectorization_mode="vector_entry_point"), 256, 40)
+print(json.dumps(out))
+"""
+
+WARM = r"""
+import numpy as np
+from keeperlab import simulate, train, Convergence
+from keeperlab.experiments import STRATEGIES, StudySettings, run_study
+for keeper in ("agent2d", "random", "move", "intercept"):
+    simulate(keeper, episodes=2, seed=0)
+train(seed=0, convergence=Convergence(max_episodes=20, min_episodes=10))
+run_study(StudySettings(strategies=STRATEGIES, experiments=1, episodes=2,
+                        convergence=Convergence(max_episodes=20, min_episodes=10)))
+import gymnasium, keeperlab.envs
+for mode in ("sync", "vector_entry_point"):
+    try:
+        envs = gymnasium.make_vec("keeperlab/Goalkeeper-v0", num_envs=2, vectorization_mode=mode)
+    except Exception:
+        continue
+    envs.reset(seed=0)
+    envs.step(np.ones(2, dtype=np.int64))
+print("warm")
+"""
+
+COMPILE = ("import time; t = time.perf_counter(); from keeperlab.simulator import warm_up; "
+           "warm_up(); print(time.perf_counter() - t)")
+
+
+def _env(root, cache):
+    return dict(os.environ, PYTHONPATH=str(root), NUMBA_CACHE_DIR=str(cache),
+                OMP_NUM_THREADS="1", NUMBA_NUM_THREADS="1")
+
+
+def _python(code, root, cache, *args):
+    out = subprocess.run([sys.executable, "-c", code, *map(str, args)], env=_env(root, cache),
+                         check=True, capture_output=True, text=True, cwd=tempfile.gettempdir())
+    return out.stdout.strip().splitlines()[-1]
+
+
+def compile_seconds(root):
+    """Import + compile with an empty numba cache, then loading from the filled cache."""
+    with tempfile.TemporaryDirectory() as cache:
+        cold = float(_python(COMPILE, root, cache))
+        warm = float(_python(COMPILE, root, cache))
+    return cold, warm
+
+
+def measure(versions, episodes, study_experiments, rounds):
+    """Best of ``rounds`` alternating runs of every version."""
+    # a numba cache per checkout, kept between runs (keeperlab names its folder inside by a
+    # fingerprint of the kernel sources, so an edited checkout compiles afresh)
+    caches = {name: Path(tempfile.gettempdir()) / "keeperlab-bench" / hashlib.sha256(
+        str(root).encode()).hexdigest()[:12] for name, root in versions.items()}
+    for name, root in versions.items():
+        _python(WARM, root, caches[name])
+    best = {name: {} for name in versions}
+    for _ in range(rounds):
+        for name, root in versions.items():
+            result = json.loads(_python(MEASURE, root, caches[name], episodes, study_experiments))
+            for key, value in result.items():
+                lower_is_better = key.endswith("seconds")
+                old = best[name].get(key)
+                if old is None or (value < old if lower_is_better else value > old):
+                    best[name][key] = value
+    return best
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--baseline", type=Path, help="checkout of the previous version")
+    parser.add_argument("--episodes", type=int, default=1500)
+    parser.add_argument("--study-experiments", type=int, default=30)
+    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--no-compile", action="store_true", help="skip the cold-cache compile")
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    sys.path.insert(0, str(HERE))
+    from minimal_kernel import cycles_per_second as minimal_rate
+
+    versions = {"current": HERE.parent}
+    if args.baseline is not None:
+        versions["baseline"] = args.baseline.resolve()
+    report = {"measured": measure(versions, args.episodes, args.study_experiments, args.rounds)}
+    report["minimal_kernel_cycles_per_second"] = max(minimal_rate() for _ in range(args.rounds))
+    if not args.no_compile:
+        report["compile"] = {name: dict(zip(("cold_cache_seconds", "warm_cache_seconds"),
+                                            compile_seconds(root), strict=True))
+                             for name, root in versions.items()}
+    current = report["measured"]["current"]
+    ratios = {}
+    for key in ("agent2d_cycles_per_second", "random_cycles_per_second"):
+        ratios[f"{key} / minimal kernel"] = current[key] / report["minimal_kernel_cycles_per_second"]
+    if "baseline" in versions:
+        base = report["measured"]["baseline"]
+        for key, value in current.items():
+            if key in base and isinstance(value, float) and base[key]:
+                ratios[f"{key} / baseline"] = value / base[key]
+    report["ratios"] = ratios
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return
+    for name, values in report["measured"].items():
+        print(f"{name} ({versions[name]}):")
+        for key, value in values.items():
+            print(f"  {key:<40} {value:>14,.2f}")
+    print(f"minimal kernel: {report['minimal_kernel_cycles_per_second']:,.0f} cycles/s")
+    for name, row in report.get("compile", {}).items():
+        print(f"compile {name}: cold cache {row['cold_cache_seconds']:.1f} s, "
+              f"warm cache {row['warm_cache_seconds']:.2f} s")
+    for key, value in ratios.items():
+        print(f"{key:<60} {value:8.3f}")
+
+
+if __name__ == "__main__":
+    main()
