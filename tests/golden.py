@@ -6,9 +6,9 @@ greedy evaluation — and reduces them to per-trial outcomes and lengths, the Ag
 flowchart counts, and a SHA-256 of every cycle's full state vector and both commands
 (:func:`keeperlab.kernels.trial.record_trials`, the rows behind
 :func:`keeperlab.simulator.trace`). ``tests/data/golden_decisions.json`` holds the
-fingerprint of the code before the speed-up (commit c23282f; main at c6e4c25, after the
-fidelity work, gives the same bits); ``tests/test_golden.py`` compares the current code
-against it.
+fingerprint of the current model (recorded first before the speed-up, at c23282f; re-recorded
+on purpose only when a fidelity change alters decisions, last for Body_HoldBall's keep-point
+terms); ``tests/test_golden.py`` compares the current code against it.
 
     python tests/golden.py    # rewrite tests/data/golden_decisions.json (only on purpose)
 """

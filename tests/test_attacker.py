@@ -189,3 +189,23 @@ def test_the_kick_table_brings_a_ball_from_behind_round_first():
     _, speed, n, vx, vy = kt.plan_kicks(state, A, 0.0, 2.7, 2.7 * 0.99, 3)
     assert one < 2.0 and n >= 2 and speed == pytest.approx(2.7)
     assert math.hypot(vx - state[S.BVX], vy - state[S.BVY]) <= att.kick_accel_max(state, A) + 1e-9
+
+
+def test_a_keep_point_on_the_goalies_body_line_behind_it_is_marked_down():
+    # Body_HoldBall2008's body line is Line2D::dist: the whole line, behind the goalie too
+    # (body_hold_ball2008.cpp:619-643). Goalie at (42, 0) facing +x, ball and points near it.
+    state = make_state(ball=(40.6, 0.0), attacker=(40.0, 3.0, 0.0), keeper=(42.0, 0.0, 0.0))
+    behind = att.keep_point_score(state, 40.1, 0.0)  # 1.9 m behind it, on its line
+    aside = att.keep_point_score(state, 40.1, 1.6)  # as far behind, 1.6 m off its line
+    assert aside == att.HOLD_SAFE
+    assert behind == att.HOLD_SAFE - 20.0
+
+
+def test_a_long_ball_move_to_the_edge_of_the_kickable_area_is_not_safe():
+    # the keep distance threshold (body_hold_ball2008.cpp:718-733), with no goalie near
+    state = make_state(ball=(0.9, 0.0), attacker=(0.0, 0.0, 0.0), keeper=(52.5, 0.0, 180.0))
+    edge = att.keep_point_score(state, -0.945, 0.0)  # 1.845 m move, 0.945 m from the player
+    near = att.keep_point_score(state, -0.665, 0.0)  # 1.565 m move: no threshold
+    assert near == att.HOLD_SAFE
+    rate = 1.0 - 0.5 * (0.945 - (1.085 - 0.4)) / 0.4
+    assert edge == pytest.approx(att.HOLD_SAFE * rate)

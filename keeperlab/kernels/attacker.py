@@ -172,6 +172,9 @@ HOLD_DIRECTIONS = 20
 HOLD_RADII = (0.4, 0.6, 0.8)  # of kickable_margin beyond the sizes
 HOLD_SAFE = 100.0  # evaluateKeepPoint: a point is safe at 100
 HOLD_OPPONENT_RANGE = TACKLE_DIST + 1.05 + 1.0  # m from the ball
+HOLD_LONG_MOVE = 1.6  # kickable areas: a longer ball move has the keep distance threshold
+HOLD_KEEP_BUFFER = 0.4  # m: the threshold's margin inside the kickable area, and its scale
+HOLD_PITCH_MARGIN = 0.2  # m inside the touch and goal lines (max_pitch_x / _y)
 
 # --- Bhv_ChainAction::doTurnToForward (HFO src/chain_action/bhv_chain_action.cpp:355-642) --
 FORWARD_POINT_X = 42.0  # m: turn to (42, y / 2)
@@ -829,13 +832,29 @@ def _earlier(out, a, b, n_short):
 # --- holding the ball (librcsc Body_HoldBall2008) -------------------------------------------
 @kernel
 def keep_point_score(state, x, y):
-    """``Body_HoldBall2008::evaluateKeepPoint`` with the goalie (body_hold_ball2008.cpp:534-736):
-    100, less 100 / 50 / 25 when its next position is within half its control / control + 0.1
-    / tackle distance - 0.2 of the point, less 20 / 10 when its body line passes within
-    0.8 control / control, less 30 when its tackle there would succeed with more than 0.7,
-    less 20 / 10 when one dash brings it within control / tackle reach."""
+    """``Body_HoldBall2008::evaluateKeepPoint`` (body_hold_ball2008.cpp:534-736): 100 less the
+    goalie's threats (:func:`_goalie_threat`), then, for a point more than 1.6 kickable areas
+    from the ball, times 1 - 0.5 max(0, (d - (kickable area - 0.4)) / 0.4) with d its distance
+    from the attacker's next position (the keep distance threshold, :718-733): a long move to
+    the edge of the kickable area is not safe."""
+    a = ATTACKER
+    score = HOLD_SAFE - _goalie_threat(state, x, y)
+    if math.hypot(x - state[BX], y - state[BY]) > HOLD_LONG_MOVE * KICKABLE_AREA:
+        d = math.hypot(x - state[a + PX] - state[a + PVX], y - state[a + PY] - state[a + PVY])
+        score *= 1.0 - 0.5 * max(0.0, (d - (KICKABLE_AREA - HOLD_KEEP_BUFFER)) / HOLD_KEEP_BUFFER)
+    return score
+
+
+@kernel
+def _goalie_threat(state, x, y):
+    """What the goalie takes off a keep point's score (body_hold_ball2008.cpp:556-716): 100 /
+    50 / 25 when its next position is within half its control / control + 0.1 / tackle
+    distance - 0.2 of the point, 20 / 10 when its body line (both ways: Line2D::dist) passes
+    within 0.8 control / control, 30 when its tackle there would succeed with more than 0.7,
+    20 / 10 when one dash brings it within control / tackle reach; nothing when it is farther
+    than tackle distance + 2.05 m from the ball or tackling."""
     k = KEEPER
-    score = HOLD_SAFE
+    score = 0.0
     if math.hypot(state[k + PX] - state[BX], state[k + PY] - state[BY]) > HOLD_OPPONENT_RANGE:
         return score
     if state[k + FROZEN] > 0.0:
@@ -845,25 +864,25 @@ def keep_point_score(state, x, y):
     control = CATCHABLE_REACH if (in_penalty_area(nx, ny) and in_penalty_area(x, y)) else KICKABLE_AREA
     d = math.hypot(x - nx, y - ny)
     if d < 0.5 * control:
-        score -= 100.0
+        score += 100.0
     elif d < control + 0.1:
-        score -= 50.0
+        score += 50.0
     elif d < TACKLE_DIST - 0.2:
-        score -= 25.0
+        score += 25.0
     ux, uy = unit_deg(state[k + BODY])
     along = (x - nx) * ux + (y - ny) * uy
     across = -(x - nx) * uy + (y - ny) * ux
-    if abs(across) < 0.8 * control and along > 0.0:
-        score -= 20.0
-    elif abs(across) < control and along > 0.0:
-        score -= 10.0
+    if abs(across) < 0.8 * control:
+        score += 20.0
+    elif abs(across) < control:
+        score += 10.0
     if along > 0.0 and 1.0 - ((along / TACKLE_DIST) ** 6 + (abs(across) / TACKLE_WIDTH) ** 6) > 0.7:
-        score -= 30.0
+        score += 30.0
     if abs(across) < control and along > 0.0 and (
             along < MAX_DASH_ACCEL or math.hypot(along - MAX_DASH_ACCEL, across) < control + 0.1):
-        score -= 20.0
+        score += 20.0
     elif abs(across) < 0.7 * TACKLE_WIDTH and along > 0.0 and along - MAX_DASH_ACCEL < TACKLE_DIST - 0.25:
-        score -= 10.0
+        score += 10.0
     return score
 
 
@@ -881,7 +900,8 @@ def hold_ball(state, p, command):
     ball_speed = math.hypot(state[BVX], state[BVY])
     my_speed = math.hypot(state[p + PVX], state[p + PVY])
     margin = KICKABLE_AREA - my_speed * PLAYER_RAND - ball_speed * BALL_RAND - 0.15
-    if abs(bnx) < PITCH_HALF_LENGTH and abs(bny) < PITCH_HALF_WIDTH and \
+    if abs(bnx) <= PITCH_HALF_LENGTH - HOLD_PITCH_MARGIN and \
+            abs(bny) <= PITCH_HALF_WIDTH - HOLD_PITCH_MARGIN and \
             math.hypot(bnx - mx, bny - my) <= margin:
         fx = state[p + PX] + state[p + PVX] / (1.0 - PLAYER_DECAY)
         fy = state[p + PY] + state[p + PVY] / (1.0 - PLAYER_DECAY)
@@ -895,7 +915,9 @@ def hold_ball(state, p, command):
     ux, uy = unit_deg(state[p + BODY])
     fx = mx + HOLD_FRONT * ux
     fy = my + HOLD_FRONT * uy
-    if math.hypot(fx - state[BX] - state[BVX], fy - state[BY] - state[BVY]) <= accel_max and \
+    if abs(fx) <= PITCH_HALF_LENGTH - HOLD_PITCH_MARGIN and \
+            abs(fy) <= PITCH_HALF_WIDTH - HOLD_PITCH_MARGIN and \
+            math.hypot(fx - state[BX] - state[BVX], fy - state[BY] - state[BVY]) <= accel_max and \
             keep_point_score(state, fx, fy) >= HOLD_SAFE:
         kick_to_velocity(state, p, fx - state[BX], fy - state[BY], command)
         return
@@ -909,7 +931,8 @@ def hold_ball(state, p, command):
             cx, cy = unit_deg(angle)
             x = mx + radius * cx
             y = my + radius * cy
-            if abs(x) > PITCH_HALF_LENGTH - 0.2 or abs(y) > PITCH_HALF_WIDTH - 0.2:
+            if abs(x) >= PITCH_HALF_LENGTH - HOLD_PITCH_MARGIN or \
+                    abs(y) >= PITCH_HALF_WIDTH - HOLD_PITCH_MARGIN:
                 continue
             move = math.hypot(x - state[BX], y - state[BY])
             if math.hypot(x - state[BX] - state[BVX], y - state[BY] - state[BVY]) > accel_max:
