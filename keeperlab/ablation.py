@@ -44,7 +44,15 @@ from .paper import PUBLISHED_EXPERIMENTS, PUBLISHED_SUMMARIES, claim_verdict, re
 from .sarsa import Convergence
 from .stats import wilcoxon_greater
 from .store import write_text, write_with_provenance
-from .sweep import Point, ResultStore, Sweep, check_settings, run_point, run_sweep
+from .sweep import (
+    LEARNER_AXES,
+    Point,
+    ResultStore,
+    Sweep,
+    check_settings,
+    run_point,
+    run_sweep,
+)
 from .tables import to_markdown
 
 PUBLISHED = PUBLISHED_SUMMARIES["table7"]  # successes per experiment of 50 episodes
@@ -311,16 +319,20 @@ def real_server_points(summary):
 
 
 def real_server(summary, trials, seed=0):
-    """The real HFO server's results for the :func:`real_server_points` it has trainings of
-    in ``trials`` (the reference data, :func:`keeperlab.reference.data.trials`): reading ->
-    trainings, training episodes (mean), greedy evaluation blocks, success rate, and the
-    Study II test against the server's random keeper (one-sided Mann-Whitney U of successes
-    per block, as the reproduction report's real-server column)."""
+    """The real HFO server's results for every Sarsa reading of ``summary`` it has
+    trainings of in ``trials`` (the reference data, :func:`keeperlab.reference.data.trials`):
+    reading -> trainings, training episodes (mean), greedy evaluation blocks, success rate,
+    and the Study II test against the server's random keeper (one-sided Mann-Whitney U of
+    successes per block, as the reproduction report's real-server column)."""
     from .reference import study as real
 
     out = {}
     random = real.block_successes(trials, "random")
-    for name, settings in real_server_points(summary):
+    sarsa = summary[summary.strategy == SARSA]
+    for name, settings in zip(sarsa.reading, sarsa.settings, strict=True):
+        settings = dict(settings)
+        if not set(settings) <= set(LEARNER_AXES):
+            continue  # the server's learner: SarsaParams only, even tiles, greedy scoring
         evaluations = real.sarsa_evaluations(trials, settings)
         if not evaluations:
             continue
@@ -337,9 +349,9 @@ def real_server(summary, trials, seed=0):
 
 
 def real_server_table(summary, real):
-    """The real-server points beside the simulator's: a row per point measured."""
+    """The readings measured on the real server beside the simulator's, a row each."""
     rows = []
-    for name, _ in real_server_points(summary):
+    for name in summary.reading:
         if name not in real:
             continue
         mine, theirs = summary[summary.reading == name].iloc[0], real[name]

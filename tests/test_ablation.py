@@ -177,7 +177,8 @@ def test_real_server_points_are_read_from_their_series(tiny_run):
 
     _, result = tiny_run
     points = ablation.real_server_points(result.summary)
-    name, settings = points[1]
+    settings = {"decision_interval": 5, "discount": "cycle"}  # any reading the server can run
+    name = result.summary.reading[result.summary.settings.map(dict) == settings].iloc[0]
     train, evaluation = sarsa_folders(1, settings)
     trials = pd.DataFrame(_blocks("random", "random", [8, 9, 10])
                           + _blocks(evaluation, "sarsa", [20, 30])
@@ -189,4 +190,5 @@ def test_real_server_points_are_read_from_their_series(tiny_run):
     assert real[name]["trainings"] == 1 and real[name]["study2_claim"] != "not reproduced"
     assert real[points[0][0]]["success_rate"] == 0.02
     text = ablation.report_markdown(result, real)
-    assert "| " + name in text and "**Pending**: *" + points[2][0] in text
+    pending = [point for point, _ in points if point not in real]
+    assert "| " + name in text and "**Pending**: *" + pending[0] in text
