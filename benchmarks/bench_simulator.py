@@ -47,6 +47,7 @@ FIDELITY = {
     "full state, no agent NOOPs": {"perception": "full", "agent_start_noops": 0},
     "full state": {"perception": "full"},
     "quantised vision": {"perception": "quantised"},
+    "the attacker's view and belief of the keeper": {"perception": "librcsc"},
     "keeper world model (default)": {},
 }
 

@@ -12,7 +12,7 @@ from .checks import check_int
 from .kernels import params as rp
 
 PERCEPTIONS = {"full": rp.PERCEPTION_FULL, "quantised": rp.PERCEPTION_QUANTISED,
-               "world": rp.PERCEPTION_WORLD}
+               "world": rp.PERCEPTION_WORLD, "librcsc": rp.PERCEPTION_LIBRCSC}
 
 
 @dataclass(frozen=True)
@@ -35,6 +35,9 @@ class TrialRules:
             world model (:mod:`keeperlab.kernels.world_model`: rcssserver's see timing,
             view cone and neck, quantised sightings, prediction in between, ghosts), the
             attacker on its own belief of the ball and the keeper's true state;
+            "librcsc": as "world", and the attacker on its own belief of the keeper too,
+            through its view and neck as librcsc and Agent2D have them
+            (:mod:`keeperlab.kernels.attacker_view`; experimental, not yet the default);
             "quantised": both see the ball and the other player every cycle, quantised
             (:mod:`keeperlab.kernels.perception`); "full": both on the true state.
         agent_start_noops: cycles at the start of a trial in which a keeper played through

@@ -7,8 +7,9 @@ flowchart counts, and a SHA-256 of every cycle's full state vector and both comm
 (:func:`keeperlab.kernels.trial.record_trials`, the rows behind
 :func:`keeperlab.simulator.trace`). ``tests/data/golden_decisions.json`` holds the
 fingerprint of the current model (recorded first before the speed-up, at c23282f; re-recorded
-on purpose only when a fidelity change alters decisions, last for Body_HoldBall's keep-point
-terms); ``tests/test_golden.py`` compares the current code against it.
+on purpose only when a fidelity change alters decisions or the state's layout: last for
+Body_HoldBall's keep-point terms, then the attacker-view slots, whose trace hashes changed and
+nothing else); ``tests/test_golden.py`` compares the current code against it.
 
     python tests/golden.py    # rewrite tests/data/golden_decisions.json (only on purpose)
 """

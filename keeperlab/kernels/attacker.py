@@ -80,6 +80,10 @@ from .skills import (
     turn_to_point,
 )
 from .state import (
+    AK_BODY_COUNT,
+    AK_GHOST,
+    AK_POS_COUNT,
+    AK_VEL_COUNT,
     ATTACKER,
     BODY,
     BVX,
@@ -162,6 +166,12 @@ OPPONENT_NEAR_BALL = KICKABLE_AREA + 0.2  # m
 OPPONENT_NEAR_NEXT_BALL = 1.05 + KICKABLE_AREA + 0.3  # m
 OPPONENT_LINE_CLEAR = 1.2  # m: the opponent's body line passes this far from the ball
 OPPONENT_TOO_CLOSE = 0.6 + 1.2  # m
+OPPONENT_UNKNOWN_CLOSE = 1.2 + 1.2  # m, an opponent whose direction is unknown
+OPPONENT_FRESH = 5.0  # posCount: getOpponentNearestToSelf(5) (world_model.h:810-815)
+DRIBBLE_AHEAD = 0.5  # m along the kick: a goalie this far ahead gets up to 8 count cycles
+SELF_PASS_AHEAD = 0.8  # m (self_pass_generator.cpp:707-725)
+SELF_PASS_PENALTY_X = 35.0  # m
+HOLD_STALE = 10.0  # posCount beyond which Body_HoldBall ignores an opponent (:556)
 TARGET_REACHED = 1.0  # m: ball and player this close to the target end the dribble
 TURN_DONE_MIN = 15.0  # deg: a planned turn smaller than max(15, atan2(0.5, d)) ends it
 
@@ -489,16 +499,22 @@ def in_penalty_area(x, y):
 
 
 @kernel
-def _goalie_in_time(state, n_dash, bonus, step, dx, dy, control, back_dash):
+def _goalie_in_time(state, n_dash, bonus, step, dx, dy, control, back_dash, stale_turns):
     """The generators' last goalie test: its ``n_dash`` dashes, its turns towards (dx, dy)
     from its inertia point (plus one cycle when it turns), less its ``bonus``, fit into the
-    attacker's ``step`` cycles."""
+    attacker's ``step`` cycles. A body not seen for more than a cycle (bodyCount > 1) counts
+    ``stale_turns`` turns instead of the predicted ones (short_dribble_generator.cpp:788-796,
+    self_pass_generator.cpp:681)."""
     if n_dash - bonus > step:
         return False  # turns only add cycles
     k = KEEPER
-    n_turn = predict_player_turn_cycle(state[k + BODY], math.hypot(state[k + PVX], state[k + PVY]),
-                                       math.hypot(dx, dy), direction_deg(dx, dy), control,
-                                       back_dash)
+    if state[AK_BODY_COUNT] > 1.0:
+        n_turn = stale_turns
+    else:
+        n_turn = predict_player_turn_cycle(state[k + BODY],
+                                           math.hypot(state[k + PVX], state[k + PVY]),
+                                           math.hypot(dx, dy), direction_deg(dx, dy), control,
+                                           back_dash)
     n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
     return n_step - bonus <= step
 
@@ -537,7 +553,12 @@ def short_dribble_goalie_first(state, p, tx, ty, step):
         bonus += 1
     if state[k + FROZEN] > 0.0:
         bonus = -5
-    return _goalie_in_time(state, n_dash, bonus, step, tx - ox, ty - oy, control, True)
+    # a goalie seen cycles ago may be nearer: up to 8 count cycles ahead of the kick, 4
+    # otherwise (short_dribble_generator.cpp:820-827)
+    ahead = ((gx - state[BX]) * kick_x + (gy - state[BY]) * kick_y) > \
+        DRIBBLE_AHEAD * math.hypot(kick_x, kick_y)
+    bonus += min(state[AK_POS_COUNT], 8.0 if ahead else 4.0)
+    return _goalie_in_time(state, n_dash, bonus, step, tx - ox, ty - oy, control, True, 1)
 
 
 @kernel
@@ -574,11 +595,14 @@ def self_pass_goalie_first(state, p, tx, ty, step):
         bonus += 1
     if state[k + FROZEN] > 0.0:
         bonus = -5
-    if rel_x > 0.8:
-        bonus += 1
+    if rel_x > SELF_PASS_AHEAD:
+        bonus += 1 + min(max(0.0, state[AK_POS_COUNT] - 1.0), 8.0)
     else:
-        bonus = 0
-    return _goalie_in_time(state, n_dash, bonus, step, tx - ox, ty - oy, control, False)
+        # no offside line in 1 vs 1: the penalty applies beyond x = 35
+        # (self_pass_generator.cpp:707-725)
+        penalty = 1.0 if tx > SELF_PASS_PENALTY_X else 0.0
+        bonus = min(max(0.0, state[AK_POS_COUNT] - penalty), 3.0)
+    return _goalie_in_time(state, n_dash, bonus, step, tx - ox, ty - oy, control, False, 0)
 
 
 @kernel
@@ -859,6 +883,8 @@ def _goalie_threat(state, x, y):
         return score
     if state[k + FROZEN] > 0.0:
         return score
+    if state[AK_POS_COUNT] > HOLD_STALE or state[AK_GHOST] > 0.0:
+        return score  # stale or a ghost: not considered (body_hold_ball2008.cpp:556-557)
     nx = state[k + PX] + state[k + PVX]
     ny = state[k + PY] + state[k + PVY]
     control = CATCHABLE_REACH if (in_penalty_area(nx, ny) and in_penalty_area(x, y)) else KICKABLE_AREA
@@ -869,7 +895,16 @@ def _goalie_threat(state, x, y):
         score += 50.0
     elif d < TACKLE_DIST - 0.2:
         score += 25.0
-    ux, uy = unit_deg(state[k + BODY])
+    # its body as believed: seen this cycle, else along a recent velocity, else facing the
+    # attacker's next position (body_hold_ball2008.cpp:604-617)
+    if state[AK_BODY_COUNT] == 0.0:
+        body = state[k + BODY]
+    elif state[AK_VEL_COUNT] <= 1.0 and math.hypot(state[k + PVX], state[k + PVY]) > 0.2:
+        body = direction_deg(state[k + PVX], state[k + PVY])
+    else:
+        body = direction_deg(state[ATTACKER + PX] + state[ATTACKER + PVX] - nx,
+                             state[ATTACKER + PY] + state[ATTACKER + PVY] - ny)
+    ux, uy = unit_deg(body)
     along = (x - nx) * ux + (y - ny) * uy
     across = -(x - nx) * uy + (y - ny) * ux
     if abs(across) < 0.8 * control:
@@ -1042,13 +1077,22 @@ def goalie_threatens_dribble(state):
         return True
     if math.hypot(state[k + PX] - state[p + PX], state[k + PY] - state[p + PY]) > 5.0:
         return False
+    if state[AK_POS_COUNT] > OPPONENT_FRESH:
+        return False
     if to_ball < OPPONENT_NEAR_BALL:
         return True
     if math.hypot(state[k + PX] - bnx, state[k + PY] - bny) >= OPPONENT_NEAR_NEXT_BALL:
         return False
     ox = state[k + PX] + state[k + PVX]
     oy = state[k + PY] + state[k + PVY]
-    ux, uy = unit_deg(state[k + BODY])
+    speed = math.hypot(state[k + PVX], state[k + PVY])
+    if state[AK_BODY_COUNT] > 0.0 and speed <= 0.2:
+        # its direction unknown (bhv_normal_dribble.cpp:402-411)
+        return math.hypot(bnx - ox, bny - oy) < OPPONENT_UNKNOWN_CLOSE
+    if state[AK_BODY_COUNT] == 0.0:
+        ux, uy = unit_deg(state[k + BODY])
+    else:
+        ux, uy = state[k + PVX] / speed, state[k + PVY] / speed
     line = abs(-(bnx - ox) * uy + (bny - oy) * ux)
     if line > OPPONENT_LINE_CLEAR:
         return False

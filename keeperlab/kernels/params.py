@@ -9,8 +9,8 @@ UNTOUCHED_TIME = 5  # cycles, HFO --untouched-time
 TRIAL_TIME = 6  # cycles, HFO --frames-per-trial
 NOISE = 7  # 1.0 rcssserver noise, 0.0 HFO --deterministic
 CARRY_BODY_ANGLE = 8  # 1.0: players keep their body angle across trials, as place() does
-PERCEPTION = 9  # what the agents decide on: PERCEPTION_FULL, _QUANTISED or _WORLD
+PERCEPTION = 9  # what the agents decide on: PERCEPTION_FULL, _QUANTISED, _WORLD or _LIBRCSC
 AGENT_NOOPS = 10  # cycles at a trial's start in which an HFO agent keeper sends no command
 PARAMS_SIZE = 11
 
-PERCEPTION_FULL, PERCEPTION_QUANTISED, PERCEPTION_WORLD = 0, 1, 2
+PERCEPTION_FULL, PERCEPTION_QUANTISED, PERCEPTION_WORLD, PERCEPTION_LIBRCSC = 0, 1, 2, 3

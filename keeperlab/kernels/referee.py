@@ -23,6 +23,7 @@ from ..constants import (
     PLACEMENT_Y_LIMIT,
 )
 from . import params as rp
+from .attacker_view import reset_view
 from .jit import kernel
 from .physics import place_player
 from .state import (
@@ -96,12 +97,15 @@ def reset_field(state, rules, rng):
         ax = min(max(ax, PLACEMENT_X_MIN), PITCH_HALF_LENGTH)
         ay = min(max(ay, -PLACEMENT_Y_LIMIT), PLACEMENT_Y_LIMIT)
     carry = rules[rp.CARRY_BODY_ANGLE] > 0.0 and state[CYCLE] > 0.0
-    reset_attacker_belief(state, state[CYCLE] <= 0.0)
-    reset_beliefs(state, state[CYCLE] <= 0.0)
+    fresh = state[CYCLE] <= 0.0
+    reset_attacker_belief(state, fresh)
+    reset_beliefs(state, fresh)
     attacker_body = state[ATTACKER + BODY] if carry else ATTACKER_CONNECT_BODY
     keeper_body = state[KEEPER + BODY] if carry else KEEPER_CONNECT_BODY
     place_player(state, ATTACKER, ax, ay, attacker_body)
     place_player(state, KEEPER, KEEPER_START_X, KEEPER_START_Y, keeper_body)
+    if fresh:
+        reset_view(state)  # the attacker's view of the keeper (perception "librcsc")
     state[CYCLE] = 0.0
     state[UNTOUCHED] = 0.0
     state[TURNOVER] = 0.0

@@ -80,7 +80,30 @@ AWM_MISSES = _AWM + 4  # sees in which the believed ball should have been seen a
 AWM_LOST = _AWM + 5  # 1 once that happened twice: the ball is searched for
 AWM_VIEW = _AWM + 6  # view width code
 
-STATE_SIZE = _AWM + 7
+# the attacker's view and its belief of the keeper, kept only with perception "librcsc"
+# (keeperlab.kernels.attacker_view; librcsc PlayerObject, counts in cycles since seen)
+_AK = _AWM + 7
+AK_X = _AK + 0  # m, believed keeper
+AK_Y = _AK + 1
+AK_VX = _AK + 2  # m/cycle
+AK_VY = _AK + 3
+AK_BODY = _AK + 4  # deg
+AK_POS_COUNT = _AK + 5
+AK_VEL_COUNT = _AK + 6
+AK_BODY_COUNT = _AK + 7
+AK_SEEN_X = _AK + 8  # m, where it was last seen or felt
+AK_SEEN_Y = _AK + 9
+AK_SEEN_COUNT = _AK + 10
+AK_GHOST = _AK + 11  # sees with its believed position in view and nobody there
+AK_KNOWN = _AK + 12  # 1 while the world model holds it (forgotten at posCount 30)
+AV_FACE = _AK + 13  # deg, global: where the next see's cone points (body + neck)
+AV_SINCE_SEE = _AK + 14  # cycles since the last see
+AV_SAW = _AK + 15  # 1 when this cycle had a see
+AV_BALL_COUNT = _AK + 16  # the ball's posCount: cycles since the ball was seen or felt
+DIR_COUNT = _AK + 17  # 72 bins of 5 deg: cycles since each direction was in the cone
+N_DIR_BINS = 72
+
+STATE_SIZE = DIR_COUNT + N_DIR_BINS
 
 NOBODY, HOLDER_ATTACKER, HOLDER_KEEPER = 0, 1, 2
 NO_INTENTION, INTENTION_DRIBBLE, INTENTION_TURN = 0, 1, 2

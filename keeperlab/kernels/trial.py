@@ -13,6 +13,13 @@ import numpy as np
 from . import commands as cmd
 from . import params as rp
 from .attacker import attacker_command
+from .attacker_view import (
+    believed_keeper,
+    look,
+    next_body_after,
+    own_kick,
+    update_attacker_view,
+)
 from .geometry import direction_deg, normalize_deg
 from .goalie import N_PATHS, agent2d_goalie_command
 from .jit import kernel
@@ -37,6 +44,7 @@ from .state import (
 )
 from .world_model import (
     attacker_believed_state,
+    attacker_view_width,
     believed_state,
     update_attacker_belief,
     update_beliefs,
@@ -93,12 +101,19 @@ def decide(state, rules, behaviour, commands):
         state[INTENTION:INTENTION + N_INTENTION] = seen[INTENTION:INTENTION + N_INTENTION]
         perceive(state, KEEPER, seen)
     else:
+        decision = 0
         if state[AWM_LOST] > 0.0:
             search_ball(state, ATTACKER, commands[0])
         else:
             attacker_believed_state(state, seen)
-            attacker_command(seen, commands[0])
+            if mode == rp.PERCEPTION_LIBRCSC:
+                believed_keeper(state, seen)
+            decision = attacker_command(seen, commands[0])
             state[INTENTION:INTENTION + N_INTENTION] = seen[INTENTION:INTENTION + N_INTENTION]
+        if mode == rp.PERCEPTION_LIBRCSC:
+            own_kick(state, commands[0])
+            look(state, decision, next_body_after(state, commands[0]),
+                 attacker_view_width(state))
         believed_state(state, seen)
     return keeper_command(seen, rules, behaviour, commands[1])
 
@@ -124,9 +139,13 @@ def step_cycle(state, rules, behaviour, world_rng, commands, decisions):
     noise = rules[rp.NOISE]
     update_recover_mode(state, ATTACKER)
     update_recover_mode(state, KEEPER)
-    if rules[rp.PERCEPTION] == rp.PERCEPTION_WORLD:
+    mode = rules[rp.PERCEPTION]
+    if mode == rp.PERCEPTION_WORLD:
         update_beliefs(state, state[CYCLE], behaviour == BEHAVIOUR_AGENT2D, world_rng)
         update_attacker_belief(state, state[CYCLE])
+    elif mode == rp.PERCEPTION_LIBRCSC:
+        update_beliefs(state, state[CYCLE], behaviour == BEHAVIOUR_AGENT2D, world_rng)
+        update_attacker_view(state)
     path = decide(state, rules, behaviour, commands)
     if path >= 0:
         decisions[path] += 1

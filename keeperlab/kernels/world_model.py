@@ -312,18 +312,12 @@ def attacker_cone_direction(state):
 
 
 @kernel
-def update_attacker_belief(state, cycle):
-    """One cycle of the attacker's perception of the ball (the Agent2D NPC: synch_see,
-    View_Tactical, the neck on the believed ball): seen within 3 m or in the cone, quantised;
-    a believed ball that should be in view and is not there twice is forgotten, and the
-    attacker searches (rcsc/player/world_model.cpp ghost check; SamplePlayer::doPreprocess
-    searches once the ball is lost); otherwise the belief is predicted."""
+def attacker_sees_ball(state, see, cone_dir, half):
+    """The attacker's belief of the ball after this cycle, with a see (``see``) through a cone
+    of half-width ``half`` pointing at ``cone_dir`` (deg) or none: seen within 3 m or in the
+    cone, quantised; a ghost twice is forgotten; else predicted. True when seen."""
     a = ATTACKER
     ax, ay = state[a + PX], state[a + PY]
-    width = int(state[AWM_VIEW])
-    see = cycle % SYNCH_INTERVAL[width] == 0
-    half = 0.5 * SYNCH_CONE[width]
-    cone_dir = attacker_cone_direction(state)
     true_d = math.hypot(state[BX] - ax, state[BY] - ay)
     true_off = abs(normalize_deg(direction_deg(state[BX] - ax, state[BY] - ay) - cone_dir))
     if see and (true_d <= VISIBLE_DISTANCE or true_off < half):
@@ -339,19 +333,32 @@ def update_attacker_belief(state, cycle):
         state[AWM_BX], state[AWM_BY], state[AWM_BVX], state[AWM_BVY] = bx, by, vx, vy
         state[AWM_MISSES] = 0.0
         state[AWM_LOST] = 0.0
-    else:
-        if see and state[AWM_LOST] == 0.0:
-            bel_d = math.hypot(state[AWM_BX] - ax, state[AWM_BY] - ay)
-            bel_off = abs(normalize_deg(direction_deg(state[AWM_BX] - ax, state[AWM_BY] - ay)
-                                        - cone_dir))
-            if bel_d <= VISIBLE_DISTANCE or bel_off < half:
-                state[AWM_MISSES] += 1.0
-                if state[AWM_MISSES] >= GHOST_SEES:
-                    state[AWM_LOST] = 1.0
-        state[AWM_BX] += state[AWM_BVX]
-        state[AWM_BY] += state[AWM_BVY]
-        state[AWM_BVX] *= BALL_DECAY_BELIEF
-        state[AWM_BVY] *= BALL_DECAY_BELIEF
+        return True
+    if see and state[AWM_LOST] == 0.0:
+        bel_d = math.hypot(state[AWM_BX] - ax, state[AWM_BY] - ay)
+        bel_off = abs(normalize_deg(direction_deg(state[AWM_BX] - ax, state[AWM_BY] - ay)
+                                    - cone_dir))
+        if bel_d <= VISIBLE_DISTANCE or bel_off < half:
+            state[AWM_MISSES] += 1.0
+            if state[AWM_MISSES] >= GHOST_SEES:
+                state[AWM_LOST] = 1.0
+    state[AWM_BX] += state[AWM_BVX]
+    state[AWM_BY] += state[AWM_BVY]
+    state[AWM_BVX] *= BALL_DECAY_BELIEF
+    state[AWM_BVY] *= BALL_DECAY_BELIEF
+    return False
+
+
+@kernel
+def update_attacker_belief(state, cycle):
+    """One cycle of the attacker's perception of the ball (the Agent2D NPC: synch_see,
+    View_Tactical, the neck on the believed ball): seen within 3 m or in the cone, quantised;
+    a believed ball that should be in view and is not there twice is forgotten, and the
+    attacker searches (rcsc/player/world_model.cpp ghost check; SamplePlayer::doPreprocess
+    searches once the ball is lost); otherwise the belief is predicted."""
+    width = int(state[AWM_VIEW])
+    see = cycle % SYNCH_INTERVAL[width] == 0
+    attacker_sees_ball(state, see, attacker_cone_direction(state), 0.5 * SYNCH_CONE[width])
     state[AWM_VIEW] = attacker_view_width(state)
 
 

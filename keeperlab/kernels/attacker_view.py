@@ -1,0 +1,539 @@
+"""The attacker's view, neck and belief of the keeper, as librcsc and Agent2D have them
+(``TrialRules.perception = "librcsc"``; with "world" the attacker decides on the keeper's
+true state and looks at its believed ball).
+
+HFO's server runs without fullstate (LARG/HFO bin/HFO:74, 195), so the Agent2D attacker
+decides on its world model. This module keeps the part of it that decides duels:
+
+- **When it sees** (synch_see: rcssserver player.cpp:2150-2177, visualsenderplayer.cpp:95-106):
+  a see when the cycles since the last one reach 1, 2 or 3 for a NARROW, NORMAL or WIDE view
+  (cones of 60, 120 and 180 deg); the width changes only in a cycle with a see
+  (rcsc/player/see_state.cpp:354-365).
+- **Which view it asks for**: NARROW with the ball kickable (View_Tactical -> View_Synch);
+  NORMAL after a dribble kick of three or more steps and for a self-pass
+  (bhv_normal_dribble.cpp:680-690), and during the dribble intention while more than one step
+  is left (:280-295); not kickable, View_Tactical from the believed ball
+  (:func:`keeperlab.kernels.world_model.attacker_view_width`).
+- **Where its neck points** (the face is the next body plus the neck, the neck within
+  +-90 deg: action_effector.cpp:1159-1220): :func:`neck_face` by the decision, after
+  Bhv_ChainAction, Bhv_NormalDribble, Bhv_StrictCheckShoot, Bhv_BasicMove
+  (see :func:`neck_face` for each).
+- **What it believes of the keeper** (rcsc/player/player_object.cpp, world_model.cpp): seen in
+  the cone, its position quantised, its velocity and body with it within 20 m
+  (unum_far_length); felt within 3 m outside the cone, its position only, matched to the
+  keeper within 1.155 posCount + 2 quantisation errors + 0.2 m
+  (world_model.cpp:2985-2995), its velocity from a sighting one or two cycles before
+  (x 0.4) or none, its body from its movement or stale (player_object.cpp:204-330); in
+  between, moved by its last velocity, undecayed, while velCount < 5, every count one more a
+  cycle (player_object.cpp:162-197), forgotten at posCount 30 (world_model.cpp:672-685);
+  believed in view and not there: a ghost, never erased once seen by number
+  (world_model.cpp:4537-4562).
+
+- **Its own kick.** Between sees the believed ball moves with the attacker's own kick, as
+  librcsc predicts it from the queued command (without the noise): in a NORMAL view the
+  attacker sees the ball it dribbles every other cycle.
+
+Simplified *[I]*: the 20-40 m band where velocity comes with probability is taken as
+beyond 20 m; a felt keeper that matches no belief updates the keeper's belief (librcsc makes
+it an unknown player); Neck_OffensiveInterceptNeck is its goalie-or-scan branch near the goal
+and ball-or-scan elsewhere, without its own view rules. Global frame, metres, degrees.
+"""
+
+import math
+
+from ..constants import (
+    BALL_SPEED_MAX,
+    INERTIA_MOMENT,
+    KICKABLE_AREA,
+    MAX_POWER,
+    PITCH_HALF_LENGTH,
+    PITCH_HALF_WIDTH,
+    PLAYER_DECAY,
+)
+from . import commands as cmd
+from .geometry import direction_deg, normalize_deg, unit_deg
+from .jit import kernel
+from .perception import seen_position
+from .physics import kick_rate_at
+from .state import (
+    AK_BODY,
+    AK_BODY_COUNT,
+    AK_GHOST,
+    AK_KNOWN,
+    AK_POS_COUNT,
+    AK_SEEN_COUNT,
+    AK_SEEN_X,
+    AK_SEEN_Y,
+    AK_VEL_COUNT,
+    AK_VX,
+    AK_VY,
+    AK_X,
+    AK_Y,
+    ATTACKER,
+    AV_BALL_COUNT,
+    AV_FACE,
+    AV_SAW,
+    AV_SINCE_SEE,
+    AWM_BVX,
+    AWM_BVY,
+    AWM_BX,
+    AWM_BY,
+    AWM_LOST,
+    AWM_VIEW,
+    BODY,
+    DIR_COUNT,
+    INT_DASHES,
+    INT_TURNS,
+    INT_TX,
+    INT_TY,
+    KEEPER,
+    N_DIR_BINS,
+    PVX,
+    PVY,
+    PX,
+    PY,
+)
+from .world_model import attacker_sees_ball
+
+NARROW, NORMAL, WIDE = 0, 1, 2  # as keeperlab.kernels.world_model
+SYNCH_CONE = (60.0, 120.0, 180.0)  # deg (player.cpp:2150-2177)
+SYNCH_INTERVAL = (1, 2, 3)  # cycles between sees
+NECK_RANGE = 90.0  # deg, maxneckang / -minneckang
+VISIBLE_DISTANCE = 3.0  # m: felt all round
+UNUM_FAR = 20.0  # m: velocity and body come with a sighting this close (unum_far_length)
+COUNT_CAP = 1000.0  # librcsc's counts stop here
+VEL_VALID = 5.0  # velCount below this moves the belief (player_config.cpp:110-112)
+FORGET_COUNT = 30.0  # posCount at which a player is deleted (player_object.h:346-357)
+FELT_MATCH_RATE = 1.155  # m per count: 1.1 x the default player's speed max
+FELT_MATCH_BUFFER = 0.2  # m (world_model.cpp:2985-2995)
+SEEN_SPEED_MAX = 1.05  # m/cycle, the clip of a velocity from two positions
+BODY_FROM_MOVE = 0.2  # m: a longer move gives the body (player_object.cpp:287-308)
+DIR_STEP = 5.0  # deg per direction bin (world_model.h:71)
+DIR_COUNT_CAP = 10.0
+DIR_BUFFER = 2.5  # deg inside each side of the cone (updateDirCount)
+SCAN_CANDIDATES = 38  # Neck_ScanField's faces, 5 deg apart (neck_scan_field.cpp:166-339)
+SCAN_WINDOW = (10, 22, 34)  # bins summed per face: rint((width - 7.5) / 5)
+SCAN_PITCH_DISTANCE = 20.0  # m: the pitch test's look-ahead
+SCAN_EDGE_MARGIN = 3.0  # m beyond the lines for the cone's edges
+GOALIE_RECT = (49.5, 59.5, 15.0)  # x min, x max, |y| max (neck_scan_field.cpp:276-313)
+GOALIE_LOOK_NEAR = 13.0  # m from (52.5, 0): a dribble kick looks at the goalie always
+GOALIE_LOOK_FAR = 18.0  # m: ... when it was not seen this cycle (bhv_chain_action.cpp:258-266)
+GOALIE_TOO_CLOSE = 2.0  # m: visible_distance - 1 (neck_turn_to_goalie_or_scan.cpp:86-97)
+GOALIE_EDGE = 7.0  # deg inside the cone's edge
+GOAL_POST_X, GOAL_POST_Y = 51.5, 7.01  # m: the goal side Neck_TurnToGoalieOrScan looks at
+INTERCEPT_GOALIE_X, INTERCEPT_GOALIE_Y = 34.0, 17.0  # m: next ball here -> look at the goalie
+FAR_AWAY = -1.0e4  # m: where a forgotten keeper is put in the believed state
+
+# the attacker's decision codes (keeperlab.kernels.attacker.DECISION_*)
+SHOOT, SHORT_DRIBBLE, SELF_PASS, HOLD, RUN, INTERCEPT, GO_TO, TURN = 1, 2, 3, 4, 5, 6, 7, 8
+
+
+# --- direction counts (WorldModel::dirCount, updateDirCount) --------------------------------
+@kernel
+def dir_index(angle):
+    """librcsc's bin of a direction: int((angle - 0.5 + 180) / 5) (world_model.h:1072-1083)."""
+    return int(math.floor((normalize_deg(angle) - 0.5 + 180.0) / DIR_STEP)) % N_DIR_BINS
+
+
+@kernel
+def dir_count(state, angle):
+    return state[DIR_COUNT + dir_index(angle)]
+
+
+@kernel
+def dir_range_count(state, centre, width):
+    """WorldModel::dirRangeCount: the counts of the width / 5 bins from centre - width / 2."""
+    total = 0.0
+    angle = centre - 0.5 * width
+    added = 0.0
+    while added < width:
+        total += dir_count(state, angle)
+        added += DIR_STEP
+        angle += DIR_STEP
+    return total
+
+
+# --- the belief, cycle by cycle --------------------------------------------------------------
+@kernel
+def reset_view(state):
+    """The first trial of a run: the keeper seen, every direction seen, the face the body."""
+    k = KEEPER
+    state[AK_X], state[AK_Y] = state[k + PX], state[k + PY]
+    state[AK_VX], state[AK_VY] = state[k + PVX], state[k + PVY]
+    state[AK_BODY] = state[k + BODY]
+    state[AK_SEEN_X], state[AK_SEEN_Y] = state[k + PX], state[k + PY]
+    state[AK_POS_COUNT] = state[AK_VEL_COUNT] = state[AK_BODY_COUNT] = 0.0
+    state[AK_SEEN_COUNT] = state[AK_GHOST] = 0.0
+    state[AK_KNOWN] = 1.0
+    state[AV_FACE] = state[ATTACKER + BODY]
+    state[AV_SINCE_SEE] = 0.0
+    state[AV_SAW] = 0.0
+    state[AV_BALL_COUNT] = 0.0
+    for i in range(N_DIR_BINS):
+        state[DIR_COUNT + i] = DIR_COUNT_CAP
+
+
+@kernel
+def predict_keeper(state):
+    """PlayerObject::update and the counts: between sees (player_object.cpp:162-197)."""
+    if state[AK_VEL_COUNT] < VEL_VALID:
+        state[AK_X] += state[AK_VX]
+        state[AK_Y] += state[AK_VY]
+    for slot in (AK_POS_COUNT, AK_VEL_COUNT, AK_BODY_COUNT, AK_SEEN_COUNT):
+        state[slot] = min(COUNT_CAP, state[slot] + 1.0)
+    if state[AK_POS_COUNT] >= FORGET_COUNT:
+        state[AK_KNOWN] = 0.0
+    for i in range(N_DIR_BINS):
+        state[DIR_COUNT + i] = min(DIR_COUNT_CAP, state[DIR_COUNT + i] + 1.0)
+    state[AV_BALL_COUNT] = min(COUNT_CAP, state[AV_BALL_COUNT] + 1.0)
+    state[AV_SINCE_SEE] += 1.0
+
+
+@kernel
+def sees_now(state):
+    """Whether this cycle has a see (synch_see: every 1 / 2 / 3 cycles by the width)."""
+    return state[AV_SINCE_SEE] >= SYNCH_INTERVAL[int(state[AWM_VIEW])]
+
+
+@kernel
+def quantise_error(seen_d):
+    """unquantize_error (rcsc/util/soccer_math.cpp:89-102) of a seen distance."""
+    return abs((seen_d + 0.05) * math.exp(0.05) - (seen_d - 0.05) * math.exp(-0.05))
+
+
+@kernel
+def _seen_keeper(state, x, y, with_motion):
+    """PlayerObject::updateBySee with the seen position (x, y), and its velocity and body
+    when ``with_motion`` (player_object.cpp:204-330)."""
+    k = KEEPER
+    state[AK_GHOST] = 0.0
+    if with_motion:
+        state[AK_VX], state[AK_VY] = state[k + PVX], state[k + PVY]
+        state[AK_VEL_COUNT] = 0.0
+    elif 0.0 < state[AK_POS_COUNT] <= 2.0:
+        count = max(1.0, state[AK_SEEN_COUNT])
+        vx, vy = (x - state[AK_SEEN_X]) / count, (y - state[AK_SEEN_Y]) / count
+        speed = math.hypot(vx, vy)
+        if speed > SEEN_SPEED_MAX:
+            vx, vy = vx * SEEN_SPEED_MAX / speed, vy * SEEN_SPEED_MAX / speed
+        state[AK_VX], state[AK_VY] = vx * PLAYER_DECAY, vy * PLAYER_DECAY
+        state[AK_VEL_COUNT] = state[AK_SEEN_COUNT]
+    else:
+        state[AK_VX] = state[AK_VY] = 0.0
+        state[AK_VEL_COUNT] = COUNT_CAP
+    if with_motion:
+        state[AK_BODY] = state[k + BODY]
+        state[AK_BODY_COUNT] = 0.0
+    else:
+        mx, my = x - state[AK_SEEN_X], y - state[AK_SEEN_Y]
+        if state[AK_SEEN_COUNT] <= 2.0 and math.hypot(mx, my) > BODY_FROM_MOVE:
+            state[AK_BODY] = direction_deg(mx, my)
+            state[AK_BODY_COUNT] = max(0.0, state[AK_SEEN_COUNT] - 1.0)
+        elif state[AK_VEL_COUNT] < VEL_VALID and math.hypot(state[AK_VX], state[AK_VY]) > 0.2:
+            state[AK_BODY] = direction_deg(state[AK_VX], state[AK_VY])
+            state[AK_BODY_COUNT] = state[AK_VEL_COUNT]
+    state[AK_X], state[AK_Y] = x, y
+    state[AK_SEEN_X], state[AK_SEEN_Y] = x, y
+    state[AK_POS_COUNT] = state[AK_SEEN_COUNT] = 0.0
+    state[AK_KNOWN] = 1.0
+
+
+@kernel
+def see_keeper(state, face, width):
+    """One see's update of the keeper's belief, the cone pointing at ``face`` (deg) with
+    ``width`` (deg): seen, felt, or a ghost where it is believed and not there."""
+    a, k = ATTACKER, KEEPER
+    ax, ay = state[a + PX], state[a + PY]
+    dx, dy = state[k + PX] - ax, state[k + PY] - ay
+    d = math.hypot(dx, dy)
+    in_cone = abs(normalize_deg(direction_deg(dx, dy) - face)) < 0.5 * width
+    if in_cone:
+        x, y = seen_position(ax, ay, state[k + PX], state[k + PY])
+        _seen_keeper(state, x, y, d <= UNUM_FAR)
+        return
+    if d <= VISIBLE_DISTANCE:
+        x, y = seen_position(ax, ay, state[k + PX], state[k + PY])
+        if state[AK_KNOWN] > 0.0:
+            gap = math.hypot(x - state[AK_X], y - state[AK_Y])
+            seen_d = math.hypot(x - ax, y - ay)
+            if gap > FELT_MATCH_RATE * state[AK_POS_COUNT] + 2.0 * quantise_error(seen_d) + \
+                    FELT_MATCH_BUFFER:
+                state[AK_VEL_COUNT] = COUNT_CAP  # not matched: nothing of it is known
+                state[AK_BODY_COUNT] = COUNT_CAP
+                state[AK_SEEN_COUNT] = COUNT_CAP
+        _seen_keeper(state, x, y, False)
+        return
+    if state[AK_KNOWN] > 0.0 and state[AK_POS_COUNT] > 0.0:
+        bx, by = state[AK_X] - ax, state[AK_Y] - ay
+        believed_in_view = (math.hypot(bx, by) < VISIBLE_DISTANCE - 0.25
+                            or abs(normalize_deg(direction_deg(bx, by) - face))
+                            < 0.5 * width - 1.0)
+        if believed_in_view:
+            state[AK_GHOST] += 1.0  # marked, never erased (world_model.cpp:4537-4562)
+
+
+@kernel
+def clear_seen_directions(state, face, width):
+    """updateDirCount: the bins inside the cone were seen now (world_model.cpp:4604-4672)."""
+    angle = face - 0.5 * width + DIR_BUFFER
+    end = face + 0.5 * width - DIR_BUFFER
+    while angle < end:
+        state[DIR_COUNT + dir_index(angle)] = 0.0
+        angle += DIR_STEP
+
+
+@kernel
+def believed_keeper(state, out):
+    """The keeper in ``out`` where the attacker believes it (far away once forgotten)."""
+    k = KEEPER
+    if state[AK_KNOWN] > 0.0:
+        out[k + PX], out[k + PY] = state[AK_X], state[AK_Y]
+        out[k + PVX], out[k + PVY] = state[AK_VX], state[AK_VY]
+        out[k + BODY] = state[AK_BODY]
+    else:
+        out[k + PX], out[k + PY] = FAR_AWAY, 0.0
+        out[k + PVX] = out[k + PVY] = 0.0
+
+
+# --- the neck ---------------------------------------------------------------------------------
+@kernel
+def _neck_clip(next_body, face):
+    """The face a neck can reach from ``next_body``: within +-90 deg of it."""
+    return next_body + min(max(normalize_deg(face - next_body), -NECK_RANGE), NECK_RANGE)
+
+
+@kernel
+def _pitch_ok(mx, my, angle, width):
+    """Neck_ScanField's pitch test: 20 m along ``angle`` inside the pitch or the goalie's
+    area, and both edges of the cone inside the pitch 3 m beyond its lines or that area."""
+    gx0, gx1, gy = GOALIE_RECT
+    for k in range(3):
+        a = angle + (0.0, -0.5 * width, 0.5 * width)[k]
+        ux, uy = unit_deg(a)
+        x, y = mx + SCAN_PITCH_DISTANCE * ux, my + SCAN_PITCH_DISTANCE * uy
+        margin = 0.0 if k == 0 else SCAN_EDGE_MARGIN
+        inside = abs(x) <= PITCH_HALF_LENGTH + margin and abs(y) <= PITCH_HALF_WIDTH + margin
+        if not inside and not (gx0 <= x <= gx1 and abs(y) <= gy):
+            return False
+    return True
+
+
+@kernel
+def scan_field(state, next_body, mx, my, view, pitch):
+    """Neck_ScanField::calcAngleDefault (neck_scan_field.cpp:166-339): the face whose cone
+    covers the stalest directions, first best of 38 faces 5 deg apart, passing the pitch
+    test when ``pitch``; the next body when none does. (The wide view's pitch-edge rule and
+    the player scan, which needs 22 players, never apply here.)"""
+    width = SYNCH_CONE[view]
+    size = SCAN_WINDOW[view]
+    left = next_body - NECK_RANGE - 0.5 * width
+    half_range = 0.5 * (width - 7.5)
+    total = 0.0
+    for j in range(size):
+        total += dir_count(state, left + DIR_STEP * j)
+    best = 0.0
+    face = next_body
+    for k in range(SCAN_CANDIDATES):
+        angle = left + DIR_STEP * size + DIR_STEP * k - half_range
+        if total > best and (not pitch or _pitch_ok(mx, my, angle, width)):
+            best = total
+            face = angle
+        total -= dir_count(state, left + DIR_STEP * k)
+        total += dir_count(state, left + DIR_STEP * (size + 1 + k))
+    return face
+
+
+@kernel
+def scan(state, next_body, mx, my, view):
+    """Neck_ScanField::execute: with the pitch test, unless its face is within 5 deg of the
+    present one (neck_scan_field.cpp:139-147)."""
+    face = scan_field(state, next_body, mx, my, view, True)
+    if abs(normalize_deg(face - state[AV_FACE])) < 5.0:
+        face = scan_field(state, next_body, mx, my, view, False)
+    return _neck_clip(next_body, face)
+
+
+@kernel
+def turn_to_ball(state, next_body, mx, my, view):
+    """Neck_TurnToBall (basic_actions.cpp:279-468): the ball's next position off the cone's
+    centre by half the cone less 10 deg, on the side seen longer ago."""
+    width = SYNCH_CONE[view]
+    bx, by = state[AWM_BX] + state[AWM_BVX], state[AWM_BY] + state[AWM_BVY]
+    rel = normalize_deg(direction_deg(bx - mx, by - my) - next_body)
+    if abs(rel) > NECK_RANGE + 0.5 * width:
+        return scan(state, next_body, mx, my, view)
+    buf = max(0.0, 0.5 * width - 10.0)
+    left = min(max(rel - buf, -NECK_RANGE), NECK_RANGE)
+    right = min(max(rel + buf, -NECK_RANGE), NECK_RANGE)
+    if dir_range_count(state, next_body + left, width) > \
+            dir_range_count(state, next_body + right, width):
+        return next_body + left
+    return next_body + right
+
+
+@kernel
+def turn_to_ball_or_scan(state, next_body, mx, my, view, count_threshold):
+    """Neck_TurnToBallOrScan (neck_turn_to_ball_or_scan.cpp:52-96): scan when the ball was
+    seen within ``count_threshold`` cycles or is out of the neck's reach, else the ball."""
+    width = SYNCH_CONE[view]
+    if state[AV_BALL_COUNT] <= count_threshold:
+        return scan(state, next_body, mx, my, view)
+    bx, by = state[AWM_BX] + state[AWM_BVX], state[AWM_BY] + state[AWM_BVY]
+    if abs(normalize_deg(direction_deg(bx - mx, by - my) - next_body)) > \
+            NECK_RANGE + 0.5 * width + 2.0:
+        return scan(state, next_body, mx, my, view)
+    return turn_to_ball(state, next_body, mx, my, view)
+
+
+@kernel
+def turn_to_point(state, next_body, mx, my, view, x, y):
+    """Neck_TurnToPoint (basic_actions.cpp:240-270): the point, if the cone can reach it."""
+    rel = normalize_deg(direction_deg(x - mx, y - my) - next_body)
+    if abs(rel) < NECK_RANGE + 0.5 * SYNCH_CONE[view] - 5.0:
+        return _neck_clip(next_body, next_body + rel)
+    return scan(state, next_body, mx, my, view)
+
+
+@kernel
+def turn_to_goalie_or_scan(state, next_body, mx, my, view, count_threshold):
+    """Neck_TurnToGoalieOrScan (neck_turn_to_goalie_or_scan.cpp:54-144): the believed goalie,
+    seen this cycle at the cone's edge toward the goal; else ball-or-scan."""
+    width = SYNCH_CONE[view]
+    if state[AK_KNOWN] <= 0.0 or state[AK_POS_COUNT] <= count_threshold or (
+            state[AK_GHOST] > 0.0 and state[AK_POS_COUNT] >= 3.0):
+        return turn_to_ball_or_scan(state, next_body, mx, my, view, 0.0)
+    gx, gy = state[AK_X] + state[AK_VX], state[AK_Y] + state[AK_VY]
+    goalie_angle = direction_deg(gx - mx, gy - my)
+    if math.hypot(gx - mx, gy - my) < GOALIE_TOO_CLOSE or abs(normalize_deg(
+            goalie_angle - next_body)) > NECK_RANGE + 0.5 * width - GOALIE_EDGE:
+        return turn_to_ball_or_scan(state, next_body, mx, my, view, 0.0)
+    if state[AK_POS_COUNT] == 0.0:
+        edge = 0.5 * width - GOALIE_EDGE
+        target = goalie_angle - edge if gy < my else goalie_angle + edge
+        if abs(normalize_deg(target - next_body)) < NECK_RANGE:
+            return target
+        goal_y = -GOAL_POST_Y if gy < my else GOAL_POST_Y
+        goal_angle = direction_deg(GOAL_POST_X - mx, goal_y - my)
+        between = normalize_deg(goal_angle - goalie_angle)
+        if abs(normalize_deg(goal_angle - next_body)) < NECK_RANGE + 0.5 * width and \
+                abs(between) < width - 10.0:
+            return _neck_clip(next_body, goalie_angle + 0.5 * between)
+    return turn_to_point(state, next_body, mx, my, view, gx, gy)
+
+
+@kernel
+def neck_face(state, decision, next_body, view):
+    """Where the next see's cone points after this cycle's decision (``view``: the width it
+    will have):
+
+    - a shot: Neck_TurnToGoalieOrScan(-1) (bhv_strict_check_shoot.cpp:116);
+    - a dribble kick or self-pass toward a target within 13 m of (52.5, 0): the goalie
+      always, within 18 m: the goalie unless seen this cycle, else a scan
+      (bhv_chain_action.cpp:258-266, bhv_normal_dribble.cpp:692-699);
+    - holding, turning forward: Neck_ScanField (bhv_chain_action.cpp:301, 421);
+    - a step of the dribble intention: Neck_TurnToBallOrScan(0) (bhv_normal_dribble.cpp:304);
+    - intercepting with the next ball near the goal (x > 34, |y| < 17): the goalie
+      (Neck_OffensiveInterceptNeck, :217-241), else ball-or-scan; moving: ball-or-scan
+      (bhv_basic_move.cpp:121-128)."""
+    a = ATTACKER
+    mx, my = state[a + PX] + state[a + PVX], state[a + PY] + state[a + PVY]
+    if decision == SHOOT:
+        return turn_to_goalie_or_scan(state, next_body, mx, my, view, -1.0)
+    if decision == SHORT_DRIBBLE or decision == SELF_PASS:
+        d = math.hypot(PITCH_HALF_LENGTH - state[INT_TX], state[INT_TY])
+        if d < GOALIE_LOOK_NEAR:
+            return turn_to_goalie_or_scan(state, next_body, mx, my, view, -1.0)
+        if d < GOALIE_LOOK_FAR:
+            return turn_to_goalie_or_scan(state, next_body, mx, my, view, 0.0)
+        return scan(state, next_body, mx, my, view)
+    if decision == HOLD or decision == TURN:
+        return scan(state, next_body, mx, my, view)
+    if decision == INTERCEPT:
+        bx, by = state[AWM_BX] + state[AWM_BVX], state[AWM_BY] + state[AWM_BVY]
+        if bx > INTERCEPT_GOALIE_X and abs(by) < INTERCEPT_GOALIE_Y:
+            return turn_to_goalie_or_scan(state, next_body, mx, my, view, 0.0)
+    return turn_to_ball_or_scan(state, next_body, mx, my, view, 0.0)
+
+
+@kernel
+def requested_view(state, decision, tactical):
+    """The width the decision asks for: NORMAL for a dribble kick of three or more steps
+    (every self-pass) and during the intention while more than one step is left; the
+    View_Tactical width ``tactical`` otherwise (NARROW with the ball kickable)."""
+    steps = state[INT_TURNS] + state[INT_DASHES]
+    if decision == SHORT_DRIBBLE or decision == SELF_PASS:
+        return NORMAL if steps >= 3.0 else NARROW
+    if decision == RUN:
+        return NORMAL if steps > 1.0 else NARROW
+    if decision == SHOOT or decision == HOLD or decision == TURN:
+        return NARROW
+    return tactical
+
+
+@kernel
+def own_kick(state, command):
+    """The attacker's belief of the ball takes its own kick: librcsc predicts the next ball
+    with the queued kick's acceleration (ActionEffector's kick effect in BallObject::update),
+    from the believed ball, without the noise."""
+    if command[0] != cmd.KICK:
+        return
+    a = ATTACKER
+    dx, dy = state[AWM_BX] - state[a + PX], state[AWM_BY] - state[a + PY]
+    d = math.hypot(dx, dy)
+    if d > KICKABLE_AREA:
+        return
+    rate = kick_rate_at(d, normalize_deg(direction_deg(dx, dy) - state[a + BODY]))
+    power = min(max(command[1], 0.0), MAX_POWER)
+    ux, uy = unit_deg(state[a + BODY] + command[2])
+    vx = state[AWM_BVX] + power * rate * ux
+    vy = state[AWM_BVY] + power * rate * uy
+    speed = math.hypot(vx, vy)
+    if speed > BALL_SPEED_MAX:
+        vx, vy = vx * BALL_SPEED_MAX / speed, vy * BALL_SPEED_MAX / speed
+    state[AWM_BVX], state[AWM_BVY] = vx, vy
+
+
+@kernel
+def look(state, decision, next_body, tactical):
+    """After the decision: the view for the next cycles (changed only in a cycle with a see)
+    and the face of the next see."""
+    if state[AWM_LOST] > 0.0:
+        # searching for the ball: View_Tactical's WIDE view along the body
+        if state[AV_SAW] > 0.0:
+            state[AWM_VIEW] = tactical
+        state[AV_FACE] = next_body
+        return
+    if state[AV_SAW] > 0.0:
+        state[AWM_VIEW] = requested_view(state, decision, tactical)
+    state[AV_FACE] = normalize_deg(neck_face(state, decision, next_body, int(state[AWM_VIEW])))
+
+
+@kernel
+def next_body_after(state, command):
+    """The attacker's body after ``command`` (a turn's expected effect, without its noise):
+    what the neck is turned relative to (ActionEffector::queuedNextSelfBody)."""
+    a = ATTACKER
+    body = state[a + BODY]
+    if command[0] == cmd.TURN:
+        speed = math.hypot(state[a + PVX], state[a + PVY])
+        body += command[1] / (1.0 + INERTIA_MOMENT * speed)
+    return normalize_deg(body)
+
+
+@kernel
+def update_attacker_view(state):
+    """The attacker's perception this cycle, before it decides: its belief of the keeper
+    predicted, then, with a see, the ball and the keeper seen through the cone its last neck
+    pointed (``AV_FACE``) and the directions in it marked seen."""
+    predict_keeper(state)
+    see = sees_now(state)
+    state[AV_SAW] = 1.0 if see else 0.0
+    if see:
+        state[AV_SINCE_SEE] = 0.0
+    width = SYNCH_CONE[int(state[AWM_VIEW])]
+    face = state[AV_FACE]
+    if attacker_sees_ball(state, see, face, 0.5 * width):
+        state[AV_BALL_COUNT] = 0.0
+    if see:
+        see_keeper(state, face, width)
+        clear_seen_directions(state, face, width)

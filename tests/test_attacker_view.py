@@ -1,0 +1,103 @@
+"""The attacker's view, neck and belief of the keeper (perception "librcsc"): librcsc's
+direction bins, the belief seen, felt, predicted and forgotten, the necks' choices, and the
+default perception left as it was."""
+
+import numpy as np
+import pytest
+from builders import make_state
+
+from keeperlab import TrialRules, simulate
+from keeperlab.kernels import attacker_view as av
+from keeperlab.kernels import state as S
+
+A, K = S.ATTACKER, S.KEEPER
+
+
+def viewed(**kwargs):
+    state = make_state(**kwargs)
+    av.reset_view(state)
+    return state
+
+
+def test_direction_bins_are_librcscs():
+    # idx = int((angle - 0.5 + 180) / 5): -180 .. -175.5 is bin 0 (world_model.h:1072-1083)
+    assert av.dir_index(-179.0) == 0 and av.dir_index(0.0) == 35 and av.dir_index(1.0) == 36
+    assert av.dir_index(179.9) == 71
+
+
+def test_a_felt_keeper_has_its_position_but_no_velocity():
+    # unseen for three cycles, then within 3 m outside the cone: position count 0, the
+    # velocity unknown (velCount 1000), the body as it was (player_object.cpp:229-306)
+    state = viewed(ball=(30.6, 0.0), attacker=(30.0, 0.0, 0.0), keeper=(32.0, 2.0, -90.0),
+                   keeper_vel=(0.3, -0.2))
+    state[S.AK_BODY] = 45.0
+    for _ in range(3):
+        av.predict_keeper(state)
+    av.see_keeper(state, face=-90.0, width=60.0)  # the cone looks away from it
+    assert state[S.AK_POS_COUNT] == 0.0
+    assert state[S.AK_VEL_COUNT] == av.COUNT_CAP and state[S.AK_VX] == state[S.AK_VY] == 0.0
+    assert state[S.AK_BODY] == 45.0 and state[S.AK_BODY_COUNT] == 3.0
+    assert abs(state[S.AK_X] - 32.0) < 0.2 and abs(state[S.AK_Y] - 2.0) < 0.2
+
+
+def test_a_keeper_seen_in_the_cone_comes_with_velocity_and_body():
+    state = viewed(attacker=(30.0, 0.0, 0.0), keeper=(40.0, 0.0, 170.0), keeper_vel=(-0.4, 0.0))
+    for _ in range(4):
+        av.predict_keeper(state)
+    av.see_keeper(state, face=0.0, width=60.0)
+    assert state[S.AK_POS_COUNT] == state[S.AK_VEL_COUNT] == state[S.AK_BODY_COUNT] == 0.0
+    assert state[S.AK_VX] == -0.4 and state[S.AK_BODY] == 170.0
+
+
+def test_an_unseen_keeper_moves_five_cycles_then_stands_and_is_forgotten_at_30():
+    state = viewed(attacker=(0.0, 0.0, 0.0), keeper=(40.0, 0.0, 180.0), keeper_vel=(-0.5, 0.0))
+    for _ in range(10):
+        av.predict_keeper(state)
+    assert state[S.AK_X] == pytest.approx(40.0 - 5 * 0.5)  # undecayed while velCount < 5
+    for _ in range(19):
+        av.predict_keeper(state)
+    assert state[S.AK_KNOWN] == 1.0
+    av.predict_keeper(state)
+    assert state[S.AK_KNOWN] == 0.0
+    seen = state.copy()
+    av.believed_keeper(state, seen)
+    assert seen[K + S.PX] == av.FAR_AWAY  # no goalie in the world model
+
+
+def test_scan_field_looks_where_it_has_not_looked():
+    state = viewed(ball=(0.6, 0.0), attacker=(0.0, 0.0, 0.0))
+    av.clear_seen_directions(state, -60.0, 60.0)  # the right was just seen
+    state[S.AV_FACE] = -60.0
+    face = av.scan(state, 0.0, 0.0, 0.0, av.NARROW)
+    # the first face whose cone covers only directions not seen since (none to its right)
+    assert -10.0 <= face <= 0.0
+    assert av.dir_range_count(state, face, 60.0) > av.dir_range_count(state, -60.0, 60.0)
+
+
+def test_the_dribble_kick_near_the_goal_looks_at_the_goalie_at_the_cones_edge():
+    # Neck_TurnToGoalieOrScan(-1) with the goalie seen this cycle: the goalie 7 deg inside the
+    # cone's edge, the cone turned away from the attacker's y (":neck to goalie and other
+    # area", neck_turn_to_goalie_or_scan.cpp:99-119)
+    state = viewed(ball=(40.6, 0.0), attacker=(40.0, 0.0, 0.0), keeper=(48.0, -3.0, 180.0))
+    state[S.INT_TX], state[S.INT_TY] = 44.0, 0.0  # 8.5 m from the goal's centre
+    goalie = np.degrees(np.arctan2(-3.0, 8.0))
+    face = av.neck_face(state, av.SHORT_DRIBBLE, 0.0, av.NARROW)
+    assert face == pytest.approx(goalie - (30.0 - 7.0))  # the goalie is below: y -3 < 0
+
+
+def test_the_view_changes_only_in_a_cycle_with_a_see():
+    state = viewed(ball=(10.6, 0.0), attacker=(10.0, 0.0, 0.0))
+    state[S.INT_TURNS], state[S.INT_DASHES] = 1.0, 4.0
+    state[S.AV_SAW] = 0.0
+    av.look(state, av.SELF_PASS, 0.0, av.NARROW)
+    assert state[S.AWM_VIEW] == av.NARROW
+    state[S.AV_SAW] = 1.0
+    av.look(state, av.SELF_PASS, 0.0, av.NARROW)
+    assert state[S.AWM_VIEW] == av.NORMAL
+
+
+def test_the_librcsc_perception_plays_whole_trials():
+    result = simulate("intercept", 20, seed=3, rules=TrialRules(perception="librcsc"))
+    assert result.episodes == 20 and result.cycles.min() > 0
+    again = simulate("intercept", 20, seed=3, rules=TrialRules(perception="librcsc"))
+    assert (again.outcomes == result.outcomes).all() and (again.cycles == result.cycles).all()
