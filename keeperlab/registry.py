@@ -70,10 +70,11 @@ ARTEFACTS = (
     Artefact("ablation", "ablation.ipynb",
              "which reading of the Sarsa keeper reaches the paper's 37 %: paper/ablation.md",
              full={"store": "data/sweeps/ablation", "master_seed": 2021, "experiments": 30,
-                   "episodes": 50, "max_episodes": 5000, "min_episodes": 200, "workers": 2},
+                   "episodes": 50, "max_episodes": 5000, "min_episodes": 200, "workers": 2,
+                   "reference_dir": ""},
              smoke={"store": "data/sweeps/ablation-smoke", "master_seed": 2021,
                     "experiments": 3, "episodes": 5, "max_episodes": 40, "min_episodes": 20,
-                    "workers": 1},
+                    "workers": 1, "reference_dir": ""},
              outputs=("data/ablation.csv", "data/ablation.json", "paper/ablation.md")
              + tuple(f"paper/figures/ablation-{f}.png" for f in (
                  "decision-interval", "lambda", "epsilon", "gamma", "alpha", "traces",
