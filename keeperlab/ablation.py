@@ -325,6 +325,7 @@ def real_server(summary, trials, seed=0):
     and the Study II test against the server's random keeper (one-sided Mann-Whitney U of
     successes per block, as the reproduction report's real-server column)."""
     from .reference import study as real
+    from .reference.series import held_random_series
 
     out = {}
     random = real.block_successes(trials, "random")
@@ -343,6 +344,22 @@ def real_server(summary, trials, seed=0):
                      "training_episodes": (float(np.mean([t.size for t in trainings.values()]))
                                            if trainings else float("nan")),
                      "blocks": int(blocks.size), "success_rate": float(blocks.mean() / 50),
+                     "consistent": summary_verdict("table7", float(blocks.mean()))
+                     == "reproduced",
+                     "vs_random": test.difference, "vs_random_p": test.p_value,
+                     "study2_claim": real_verdict(test)}
+    held = summary[(summary.strategy == "random") & (summary.factor == "control")]
+    for name, settings in zip(held.reading, held.settings, strict=True):
+        settings = dict(settings)
+        series = held_random_series(settings.get("decision_interval", 0))
+        if set(settings) != {"decision_interval"} or series not in set(trials.series):
+            continue
+        blocks = real.block_successes(trials, "sarsa", series=series)
+        test = real.compare_blocks(blocks, random, "random held", "random", seed)
+        out[name] = {"trainings": 0, "training_episodes": float("nan"),
+                     "blocks": int(blocks.size), "success_rate": float(blocks.mean() / 50),
+                     "consistent": summary_verdict("table7", float(blocks.mean()))
+                     == "reproduced",
                      "vs_random": test.difference, "vs_random_p": test.p_value,
                      "study2_claim": real_verdict(test)}
     return out
@@ -358,8 +375,10 @@ def real_server_table(summary, real):
         rows.append({"reading": name,
                      "simulator success % [95 % CI]": _rate_cell(mine),
                      "real server success %": _pct(theirs["success_rate"]),
-                     "real trainings (mean episodes)": f"{theirs['trainings']} "
-                                                       f"({theirs['training_episodes']:.0f})",
+                     "real: consistent with 37.46 %": "yes" if theirs["consistent"] else "no",
+                     "real trainings (mean episodes)": (
+                         f"{theirs['trainings']} ({theirs['training_episodes']:.0f})"
+                         if theirs["trainings"] else "none (does not learn)"),
                      "real: Sarsa > random (diff per 50, p)": _test_cell(
                          theirs["vs_random"], theirs["vs_random_p"], theirs["study2_claim"])})
     return pd.DataFrame(rows)
@@ -522,9 +541,19 @@ def report_markdown(result, real=None, seconds=None):
               "then scored greedily on 30 blocks of 50 trials; each training is one keeper, "
               "so a point's real-server rate pools its trainings' blocks. Study II there is "
               "the reproduction report's real-server test: one-sided Mann-Whitney U of "
-              "successes per block against the server's random keeper.", ""]
+              "successes per block against the server's random keeper. The random keeper "
+              "holding its choice as long is played there by the same agent with a keeper "
+              "that does not learn, epsilon 1 (`keeperlab reference held --interval k`).", ""]
     if real:
-        lines += [to_markdown(real_server_table(summary, real)), ""]
+        agree = [f"*{name}* ({_pct(r['success_rate'])} %)" for name, r in real.items()
+                 if r["consistent"]]
+        lines += [to_markdown(real_server_table(summary, real)), "",
+                  "On the real server " + ("; ".join(agree) + (" is" if len(agree) == 1 else
+                                                              " are")
+                                           + " consistent with the published number."
+                                           if agree else
+                                           "no reading measured is consistent with the "
+                                           "published number."), ""]
     if missing:
         lines += ["**Pending**: " + "; ".join(f"*{name}*" for name in missing)
                   + " (`keeperlab ablation --real-server-points` prints their settings).", ""]

@@ -160,6 +160,8 @@ def build_parser():
     for name, helptext in (("run", "play the reference series (all, or --series)"),
                            ("sarsa", "train keeperlab's Sarsa keeper on the server and "
                                      "evaluate it"),
+                           ("held", "the random keeper holding each choice for --interval "
+                                    "cycles (the ablation's control)"),
                            ("collect", "reduce the run folders to data/reference/")):
         sub = ref_commands.add_parser(name, help=helptext, description=helptext,
                                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
@@ -175,6 +177,9 @@ def build_parser():
         if name == "run":
             sub.add_argument("--series", nargs="+", choices=names, default=names,
                              help="series to play")
+        if name == "held":
+            sub.add_argument("--interval", type=_positive_int, required=True,
+                             help="cycles each random choice is held")
         if name == "sarsa":
             sub.add_argument("--trainings", nargs="+", type=_positive_int,
                              default=list(range(1, SARSA_TRAININGS + 1)),
@@ -392,6 +397,8 @@ def _reference(args):
             for s in rs.PLAN:
                 if s.name in args.series:
                     s.run(args.hfo_home, args.root, stall_s=args.stall_s)
+        elif args.reference_command == "held":
+            rs.run_held_random(args.hfo_home, args.root, args.interval, stall_s=args.stall_s)
         else:
             for training in args.trainings:
                 rs.run_sarsa(args.hfo_home, args.root, training, stall_s=args.stall_s,

@@ -183,9 +183,12 @@ def test_real_server_points_are_read_from_their_series(tiny_run):
     trials = pd.DataFrame(_blocks("random", "random", [8, 9, 10])
                           + _blocks(evaluation, "sarsa", [20, 30])
                           + _blocks(train, "sarsa", [5, 5, 5])
-                          + _blocks("sarsa-eval-1", "sarsa", [1, 1]))
+                          + _blocks("sarsa-eval-1", "sarsa", [1, 1])
+                          + _blocks("random-held-10", "sarsa", [12, 14]))
     real = ablation.real_server(result.summary, trials)
-    assert set(real) == {points[0][0], name}  # the baseline's series and this point's
+    held = "control: random held 10 cycles"
+    assert set(real) == {points[0][0], name, held}  # the baseline's, this point's, a control
+    assert real[held]["success_rate"] == 0.26 and real[held]["trainings"] == 0
     assert real[name]["success_rate"] == 0.5 and real[name]["training_episodes"] == 150
     assert real[name]["trainings"] == 1 and real[name]["study2_claim"] != "not reproduced"
     assert real[points[0][0]]["success_rate"] == 0.02

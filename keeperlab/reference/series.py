@@ -348,6 +348,27 @@ def run_sarsa(hfo_home, root, training, log=print, stall_s=30.0, settings=None):
                       agent_options=("--checkpoint", str(checkpoint)))
 
 
+def held_random_series(interval):
+    """The series of the random keeper holding each choice ``interval`` cycles."""
+    return f"random-held-{interval}"
+
+
+def run_held_random(hfo_home, root, interval, log=print, stall_s=30.0):
+    """The ablation's control on the server: the random keeper holding each choice
+    ``interval`` cycles, as keeperlab's Sarsa agent with a fresh keeper of that decision
+    interval, epsilon 1 and learning off; 30 blocks of 50 trials (seeds 9000 + k)."""
+    from ..sarsa import SarsaKeeper, SarsaParams
+
+    folder = Path(root) / held_random_series(interval)
+    folder.mkdir(parents=True, exist_ok=True)
+    checkpoint = folder / "keeper.npz"
+    if not checkpoint.exists():
+        SarsaKeeper(params=SarsaParams(decision_interval=interval)).save(checkpoint)
+    return run_series(hfo_home, "sarsa", folder, blocks=30, trials=50, first_seed=9001,
+                      stall_s=stall_s, log=log,
+                      agent_options=("--checkpoint", str(checkpoint), "--epsilon", "1.0"))
+
+
 def discover(root):
     """The series of a run root: name -> (keeper, folder name, recorded)."""
     found = {}
