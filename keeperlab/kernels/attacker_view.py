@@ -51,6 +51,15 @@ from ..constants import (
     PLAYER_DECAY,
 )
 from . import commands as cmd
+from .attacker import (
+    DECISION_HOLD,
+    DECISION_INTERCEPT,
+    DECISION_RUN,
+    DECISION_SELF_PASS,
+    DECISION_SHOOT,
+    DECISION_SHORT_DRIBBLE,
+    DECISION_TURN,
+)
 from .geometry import direction_deg, normalize_deg, unit_deg
 from .jit import kernel
 from .perception import seen_position
@@ -93,13 +102,16 @@ from .state import (
     PX,
     PY,
 )
-from .world_model import attacker_sees_ball
+from .world_model import (
+    NARROW,
+    NECK_RANGE,
+    NORMAL,
+    SYNCH_CONE,
+    SYNCH_INTERVAL,
+    VISIBLE_DISTANCE,
+    attacker_sees_ball,
+)
 
-NARROW, NORMAL, WIDE = 0, 1, 2  # as keeperlab.kernels.world_model
-SYNCH_CONE = (60.0, 120.0, 180.0)  # deg (player.cpp:2150-2177)
-SYNCH_INTERVAL = (1, 2, 3)  # cycles between sees
-NECK_RANGE = 90.0  # deg, maxneckang / -minneckang
-VISIBLE_DISTANCE = 3.0  # m: felt all round
 UNUM_FAR = 20.0  # m: velocity and body come with a sighting this close (unum_far_length)
 COUNT_CAP = 1000.0  # librcsc's counts stop here
 VEL_VALID = 5.0  # velCount below this moves the belief (player_config.cpp:110-112)
@@ -124,8 +136,9 @@ GOAL_POST_X, GOAL_POST_Y = 51.5, 7.01  # m: the goal side Neck_TurnToGoalieOrSca
 INTERCEPT_GOALIE_X, INTERCEPT_GOALIE_Y = 34.0, 17.0  # m: next ball here -> look at the goalie
 FAR_AWAY = -1.0e4  # m: where a forgotten keeper is put in the believed state
 
-# the attacker's decision codes (keeperlab.kernels.attacker.DECISION_*)
-SHOOT, SHORT_DRIBBLE, SELF_PASS, HOLD, RUN, INTERCEPT, GO_TO, TURN = 1, 2, 3, 4, 5, 6, 7, 8
+# the attacker's decisions this module tells apart
+SHOOT, SHORT_DRIBBLE, SELF_PASS = DECISION_SHOOT, DECISION_SHORT_DRIBBLE, DECISION_SELF_PASS
+HOLD, RUN, INTERCEPT, TURN = DECISION_HOLD, DECISION_RUN, DECISION_INTERCEPT, DECISION_TURN
 
 
 # --- direction counts (WorldModel::dirCount, updateDirCount) --------------------------------
