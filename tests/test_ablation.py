@@ -193,5 +193,7 @@ def test_real_server_points_are_read_from_their_series(tiny_run):
     assert real[name]["trainings"] == 1 and real[name]["study2_claim"] != "not reproduced"
     assert real[points[0][0]]["success_rate"] == 0.02
     text = ablation.report_markdown(result, real)
+    assert ablation.real_server_answer(result.summary, real) in text
+    assert "No reading has been played" in ablation.real_server_answer(result.summary, {})
     pending = [point for point, _ in points if point not in real]
     assert "| " + name in text and "**Pending**: *" + pending[0] in text
