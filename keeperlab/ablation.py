@@ -337,32 +337,33 @@ def real_server(summary, trials, seed=0):
         evaluations = real.sarsa_evaluations(trials, settings)
         if not evaluations:
             continue
-        blocks = np.concatenate(list(evaluations.values()))
-        test = real.compare_blocks(blocks, random, SARSA, "random", seed)
         trainings = real.sarsa_trainings(trials, settings)
-        out[name] = {"trainings": len(evaluations),
-                     "training_episodes": (float(np.mean([t.size for t in trainings.values()]))
-                                           if trainings else float("nan")),
-                     "blocks": int(blocks.size), "success_rate": float(blocks.mean() / 50),
-                     "consistent": summary_verdict("table7", float(blocks.mean()))
-                     == "reproduced",
-                     "vs_random": test.difference, "vs_random_p": test.p_value,
-                     "study2_claim": real_verdict(test)}
+        episodes = (float(np.mean([t.size for t in trainings.values()])) if trainings
+                    else float("nan"))
+        out[name] = _real_result(np.concatenate(list(evaluations.values())), random, SARSA,
+                                 seed, len(evaluations), episodes)
     held = summary[(summary.strategy == "random") & (summary.factor == "control")]
     for name, settings in zip(held.reading, held.settings, strict=True):
         settings = dict(settings)
         series = held_random_series(settings.get("decision_interval", 0))
         if set(settings) != {"decision_interval"} or series not in set(trials.series):
             continue
-        blocks = real.block_successes(trials, "sarsa", series=series)
-        test = real.compare_blocks(blocks, random, "random held", "random", seed)
-        out[name] = {"trainings": 0, "training_episodes": float("nan"),
-                     "blocks": int(blocks.size), "success_rate": float(blocks.mean() / 50),
-                     "consistent": summary_verdict("table7", float(blocks.mean()))
-                     == "reproduced",
-                     "vs_random": test.difference, "vs_random_p": test.p_value,
-                     "study2_claim": real_verdict(test)}
+        out[name] = _real_result(real.block_successes(trials, "sarsa", series=series), random,
+                                 "random held", seed, 0, float("nan"))
     return out
+
+
+def _real_result(blocks, random, keeper, seed, trainings, training_episodes):
+    """One reading on the real server from its successes per block of 50: its rate, whether
+    it is consistent with the published one, its test against the server's random keeper."""
+    from .reference import study as real
+
+    test = real.compare_blocks(blocks, random, keeper, "random", seed)
+    return {"trainings": trainings, "training_episodes": training_episodes,
+            "blocks": int(blocks.size), "success_rate": float(blocks.mean() / 50),
+            "consistent": summary_verdict("table7", float(blocks.mean())) == "reproduced",
+            "vs_random": test.difference, "vs_random_p": test.p_value,
+            "study2_claim": real_verdict(test)}
 
 
 def real_server_answer(summary, real):
@@ -371,14 +372,26 @@ def real_server_answer(summary, real):
     if not real:
         return "No reading has been played on the real HFO server yet."
     played = "; ".join(f"*{name}* {_pct(r['success_rate'])} %" for name, r in real.items())
-    agree = [name for name, r in real.items() if r["consistent"]]
-    verdict = ("consistent with the published number: " + "; ".join(f"*{n}*" for n in agree)
-               if agree else "none is consistent with the published number")
+    agree = _consistent_on_server(real)
+    verdict = ("consistent with the published number: " + agree if agree
+               else "none is consistent with the published number")
     rates = summary.set_index("reading").success_rate
     gaps = [100 * (rates[name] - r["success_rate"]) for name, r in real.items()]
     return (f"On the real HFO server (keeperlab's learner driving it; *The real server* below): "
             f"{played}; {verdict}. The simulator's rates minus the server's: "
             f"{min(gaps):+.1f} to {max(gaps):+.1f} points.")
+
+
+def _consistent_on_server(real, with_rates=False):
+    """The readings the server finds consistent with the published rate, as a phrase ("" if
+    none); ``with_rates`` adds each one's rate and the verb ("is" / "are")."""
+    names = [(name, r) for name, r in real.items() if r["consistent"]]
+    if not names:
+        return ""
+    if not with_rates:
+        return "; ".join(f"*{name}*" for name, _ in names)
+    return ("; ".join(f"*{name}* ({_pct(r['success_rate'])} %)" for name, r in names)
+            + (" is" if len(names) == 1 else " are"))
 
 
 def real_server_table(summary, real):
@@ -561,15 +574,11 @@ def report_markdown(result, real=None, seconds=None):
               "holding its choice as long is played there by the same agent with a keeper "
               "that does not learn, epsilon 1 (`keeperlab reference held --interval k`).", ""]
     if real:
-        agree = [f"*{name}* ({_pct(r['success_rate'])} %)" for name, r in real.items()
-                 if r["consistent"]]
+        agree = _consistent_on_server(real, with_rates=True)
         lines += [to_markdown(real_server_table(summary, real)), "",
-                  "On the real server " + ("; ".join(agree) + (" is" if len(agree) == 1 else
-                                                              " are")
-                                           + " consistent with the published number."
-                                           if agree else
-                                           "no reading measured is consistent with the "
-                                           "published number."), ""]
+                  f"On the real server {agree} consistent with the published number." if agree
+                  else "On the real server no reading measured is consistent with the "
+                       "published number.", ""]
     if missing:
         lines += ["**Pending**: " + "; ".join(f"*{name}*" for name in missing)
                   + " (`keeperlab ablation --real-server-points` prints their settings).", ""]

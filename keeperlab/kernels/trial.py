@@ -140,12 +140,12 @@ def step_cycle(state, rules, behaviour, world_rng, commands, decisions):
     update_recover_mode(state, ATTACKER)
     update_recover_mode(state, KEEPER)
     mode = rules[rp.PERCEPTION]
-    if mode == rp.PERCEPTION_WORLD:
+    if mode == rp.PERCEPTION_WORLD or mode == rp.PERCEPTION_LIBRCSC:
         update_beliefs(state, state[CYCLE], behaviour == BEHAVIOUR_AGENT2D, world_rng)
-        update_attacker_belief(state, state[CYCLE])
-    elif mode == rp.PERCEPTION_LIBRCSC:
-        update_beliefs(state, state[CYCLE], behaviour == BEHAVIOUR_AGENT2D, world_rng)
-        update_attacker_view(state)
+        if mode == rp.PERCEPTION_LIBRCSC:
+            update_attacker_view(state)
+        else:
+            update_attacker_belief(state, state[CYCLE])
     path = decide(state, rules, behaviour, commands)
     if path >= 0:
         decisions[path] += 1

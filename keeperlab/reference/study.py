@@ -132,24 +132,22 @@ def sarsa_evaluations(trials, settings=None):
     the paper's): its greedy evaluation's successes per block; trainings are the series
     :func:`keeperlab.reference.series.sarsa_folders` names (``sarsa-eval-<k>`` for the
     paper's settings)."""
-    stem = sarsa_folders(0, settings)[1][:-1]  # "...-eval-"
-    out = {}
-    for name in sorted(trials.series.unique()):
-        if name.startswith(stem) and name[len(stem):].isdigit():
-            out[int(name[len(stem):])] = block_successes(trials, "sarsa", series=name)
-    return out
+    return {k: block_successes(trials, "sarsa", series=name)
+            for k, name in _numbered(trials, sarsa_folders(0, settings)[1][:-1])}
 
 
 def sarsa_trainings(trials, settings=None):
     """Per training with learner ``settings`` (as :func:`sarsa_evaluations`): the trials the
     server logged while the keeper learned (in order)."""
-    stem = sarsa_folders(0, settings)[0][:-1]  # "...-train-"
-    out = {}
-    for name in sorted(trials.series.unique()):
-        if name.startswith(stem) and name[len(stem):].isdigit():
-            rows = trials[trials.series == name].sort_values(["seed", "trial"])
-            out[int(name[len(stem):])] = rows.outcome.to_numpy()
-    return out
+    return {k: trials[trials.series == name].sort_values(["seed", "trial"]).outcome.to_numpy()
+            for k, name in _numbered(trials, sarsa_folders(0, settings)[0][:-1])}
+
+
+def _numbered(trials, stem):
+    """(k, series) for the series named ``stem`` + a training number k ("...-eval-"), in
+    name order."""
+    return [(int(name[len(stem):]), name) for name in sorted(trials.series.unique())
+            if name.startswith(stem) and name[len(stem):].isdigit()]
 
 
 def study2(trials, seed=0):
