@@ -105,6 +105,19 @@ def test_after_a_reset_the_attacker_searches_for_the_ball():
     assert math.hypot(state[S.AWM_BX] - state[S.BX], state[S.AWM_BY] - state[S.BY]) < 2.0
 
 
+def test_a_fresh_runs_first_reset_shows_both_agents_the_placed_layout():
+    from keeperlab.kernels.referee import reset_field
+    from keeperlab.kernels.trial import new_state
+    from keeperlab.rules import TrialRules
+
+    state = new_state()  # a run's first trial: nothing placed yet
+    reset_field(state, TrialRules().to_array(), np.random.default_rng(5))
+    a = S.ATTACKER
+    assert (state[S.WM_AX], state[S.WM_AY]) == (state[a + S.PX], state[a + S.PY])
+    assert (state[S.AWM_BX], state[S.AWM_BY]) == (state[S.BX], state[S.BY])
+    assert state[a + S.PX] != 0.0
+
+
 def test_a_fresh_run_starts_with_the_ball_seen():
     state = make_state(ball=(5.0, 1.0), attacker=(0.0, 0.0, 0.0))
     W.reset_attacker_belief(state, True)

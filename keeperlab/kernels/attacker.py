@@ -63,6 +63,7 @@ from .intercept import (
     cycles_to_reach_distance,
     player_travel_factor,
     predict_player_turn_cycle,
+    self_kickable,
 )
 from .jit import kernel
 from .keeper_actions import goalie_control_radius, keeper_reach_for_opponent
@@ -85,6 +86,7 @@ from .state import (
     AK_POS_COUNT,
     AK_VEL_COUNT,
     ATTACKER,
+    AV_BALL_COUNT,
     BODY,
     BVX,
     BVY,
@@ -174,6 +176,10 @@ SELF_PASS_PENALTY_X = 35.0  # m
 HOLD_STALE = 10.0  # posCount beyond which Body_HoldBall ignores an opponent (:556)
 TARGET_REACHED = 1.0  # m: ball and player this close to the target end the dribble
 TURN_DONE_MIN = 15.0  # deg: a planned turn smaller than max(15, atan2(0.5, d)) ends it
+
+FORCE_KICKABLE_MARGIN = 0.001  # m inside the kickable area (self_object.cpp:1085)
+FORCE_KICKABLE_SELF = 10  # cycles: "XXX magic number XXX" (self_object.cpp:1088)
+FORCE_KICKABLE_LEAD = 7  # cycles the opponent must be sooner (self_object.cpp:1089-1090)
 
 # --- Body_HoldBall2008 (librcsc rcsc/action/body_hold_ball2008.cpp) ------------------------
 HOLD_FACE_X = PITCH_HALF_LENGTH - 5.0  # m: the hold turns to face (47.5, 0)
@@ -959,26 +965,36 @@ def hold_ball(state, p, command):
     best = NOT_FOUND
     best_x = 0.0
     best_y = 0.0
-    for r in HOLD_RADII:
-        radius = PLAYER_SIZE + BALL_SIZE + r * KICKABLE_MARGIN
-        for i in range(HOLD_DIRECTIONS):
-            angle = -180.0 + 360.0 * i / HOLD_DIRECTIONS
-            cx, cy = unit_deg(angle)
+    # the kick noise scale of the present ball (createKeepPoints, :232-244): its angle off
+    # the body and its distance into the kickable margin, and its speed
+    ball_dist = math.hypot(state[BX] - state[p + PX], state[BY] - state[p + PY])
+    dir_rate = abs(normalize_deg(direction_deg(state[BX] - state[p + PX], state[BY] - state[p + PY])
+                                 - state[p + BODY])) / 180.0
+    dist_rate = (ball_dist - PLAYER_SIZE - BALL_SIZE) / KICKABLE_MARGIN
+    noise_rate = (0.5 + 0.25 * (dir_rate + dist_rate)) \
+        + (0.5 + 0.5 * ball_speed / (BALL_SPEED_MAX * BALL_DECAY))
+    for i in range(HOLD_DIRECTIONS):  # the source's order: angle, then near / mid / far
+        angle = -180.0 + 360.0 * i / HOLD_DIRECTIONS
+        cx, cy = unit_deg(angle)
+        for r in HOLD_RADII:
+            radius = PLAYER_SIZE + BALL_SIZE + r * KICKABLE_MARGIN
             x = mx + radius * cx
             y = my + radius * cy
             if abs(x) >= PITCH_HALF_LENGTH - HOLD_PITCH_MARGIN or \
                     abs(y) >= PITCH_HALF_WIDTH - HOLD_PITCH_MARGIN:
                 continue
             move = math.hypot(x - state[BX], y - state[BY])
-            if math.hypot(x - state[BX] - state[BVX], y - state[BY] - state[BVY]) > accel_max:
+            accel = math.hypot(x - state[BX] - state[BVX], y - state[BY] - state[BVY])
+            if accel > accel_max:
                 continue
             rate = kick_rate_at(radius, normalize_deg(angle - state[p + BODY]))
             if move * BALL_DECAY > MAX_POWER * rate:
                 continue
             if r > HOLD_RADII[0]:
+                # the move noise (:321-333): the kick's own noise scales with its power
                 noise = (my_speed * PLAYER_RAND + move * BALL_RAND
-                         + KICK_RAND * (move / accel_max) * 2.0) * 0.95
-                if noise > KICKABLE_AREA - radius - 0.1:
+                         + KICK_RAND * (accel / accel_max) * noise_rate) * 0.95
+                if noise >= KICKABLE_AREA - radius - 0.1:
                     continue
             score = keep_point_score(state, x, y)
             score += rate * 1000.0 if score >= HOLD_SAFE else math.hypot(x - state[BX],
@@ -1178,11 +1194,34 @@ def queued_dash(state, p, command):
 
 
 @kernel
+def believes_kickable(state, p):
+    """``SelfObject::isKickable`` after ``updateKickableState`` (self_object.cpp:992-1001,
+    1078-1115): the ball inside the kickable area less the sighting's buffer; a ball seen
+    this cycle just outside that buffer (but inside the area) still counts when the player
+    would need 10 or more cycles to reach it, when the goalie reaches it 7 cycles sooner, or
+    when the ball stops off the pitch by the first of their reach cycles."""
+    if self_kickable(state, p):
+        return True
+    distance = math.hypot(state[BX] - state[p + PX], state[BY] - state[p + PY])
+    if state[AV_BALL_COUNT] > 0.0 or distance >= KICKABLE_AREA - FORCE_KICKABLE_MARGIN:
+        return False
+    reach = np.empty((INTERCEPT_CANDIDATES, N_FIELDS))
+    self_intercept(state, p, False, -PITCH_HALF_LENGTH, reach)
+    self_min = int(reach[0, I_CYCLE])
+    opp_min = keeper_reach_for_opponent(state)
+    if self_min >= FORCE_KICKABLE_SELF or opp_min < self_min - FORCE_KICKABLE_LEAD:
+        return True
+    travel = ball_travel_factor(min(self_min, opp_min))
+    return abs(state[BX] + state[BVX] * travel) > PITCH_HALF_LENGTH or \
+        abs(state[BY] + state[BVY] * travel) > PITCH_HALF_WIDTH
+
+
+@kernel
 def attacker_command(state, command):
     """The attacker's body command for this cycle; returns its decision code (DECISION_*)."""
     set_command(command, cmd.NONE, 0.0, 0.0)
     p = ATTACKER
-    kickable = math.hypot(state[BX] - state[p + PX], state[BY] - state[p + PY]) <= KICKABLE_AREA
+    kickable = believes_kickable(state, p)
     if kickable and do_shoot(state, p, command):
         state[INTENTION] = NO_INTENTION
         return DECISION_SHOOT

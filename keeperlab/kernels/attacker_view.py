@@ -90,6 +90,7 @@ from .state import (
     AWM_LOST,
     AWM_VIEW,
     BODY,
+    COUNT_CAP,
     DIR_COUNT,
     INT_DASHES,
     INT_TURNS,
@@ -113,7 +114,6 @@ from .world_model import (
 )
 
 UNUM_FAR = 20.0  # m: velocity and body come with a sighting this close (unum_far_length)
-COUNT_CAP = 1000.0  # librcsc's counts stop here
 VEL_VALID = 5.0  # velCount below this moves the belief (player_config.cpp:110-112)
 FORGET_COUNT = 30.0  # posCount at which a player is deleted (player_object.h:346-357)
 FELT_MATCH_RATE = 1.155  # m per count: 1.1 x the default player's speed max

@@ -31,7 +31,7 @@ from ..constants import (
 )
 from .geometry import direction_deg, normalize_deg
 from .jit import kernel
-from .state import BODY, BVX, BVY, BX, BY, PVX, PVY, PX, PY
+from .state import ATTACKER, AV_BALL_COUNT, BODY, BVX, BVY, BX, BY, PVX, PVY, PX, PY
 
 BACK_DASH_DISTANCE = 5.0  # m, targets this close and behind may be reached dashing backwards
 
@@ -197,6 +197,22 @@ OPPONENT_FAR_MARGIN = 0.5  # m (player_intercept.cpp:117-120)
 OPPONENT_FINAL_SHRINK = 0.03  # of the opponent's distance from the observer (:358-361)
 KICKABLE_ERROR_RATE = 0.02  # check_player_kickable's distance error rates (world_model.cpp:3567-3572)
 KICKABLE_ERROR_MAX = 0.25  # m
+# SelfObject::updateBallInfo (self_object.cpp:992-1001): a player believes the ball kickable
+# only this far inside its kickable area, by the ball's seen position count (0, or more; the
+# source's count >= 2 buffer of 0.255 is overwritten by the count >= 1 line after it)
+KICKABLE_BUFFER_SEEN = 0.055  # m
+KICKABLE_BUFFER_UNSEEN = 0.155  # m
+
+
+@kernel
+def self_kickable(state, p):
+    """Whether player block ``p`` believes it can kick the ball (``SelfObject::isKickable``
+    before ``updateKickableState``): the ball within its kickable area less a buffer for the
+    sighting's age, the attacker's ``AV_BALL_COUNT`` (cycles since it saw the ball; the
+    keeper's sighting taken as fresh: the trial ends before it could kick)."""
+    count = state[AV_BALL_COUNT] if p == ATTACKER else 0.0
+    buffer = KICKABLE_BUFFER_SEEN if count <= 0.0 else KICKABLE_BUFFER_UNSEEN
+    return math.hypot(state[BX] - state[p + PX], state[BY] - state[p + PY]) <= KICKABLE_AREA - buffer
 
 
 @kernel
@@ -273,7 +289,7 @@ def player_reach_cycle(state, p, goalie, observer):
         min(KICKABLE_ERROR_MAX, from_observer * KICKABLE_ERROR_RATE)
     if math.hypot(bx - px, by - py) < KICKABLE_AREA + error:
         return 0
-    observer_kickable = ball_from_observer <= KICKABLE_AREA
+    observer_kickable = self_kickable(state, observer)
     size = ball_cache_size(state, observer_kickable)
     if observer_kickable:  # the cache holds the present ball only
         bvx, bvy = 0.0, 0.0

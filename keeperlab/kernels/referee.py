@@ -98,12 +98,13 @@ def reset_field(state, rules, rng):
         ay = min(max(ay, -PLACEMENT_Y_LIMIT), PLACEMENT_Y_LIMIT)
     carry = rules[rp.CARRY_BODY_ANGLE] > 0.0 and state[CYCLE] > 0.0
     fresh = state[CYCLE] <= 0.0
-    reset_attacker_belief(state, fresh)
-    reset_beliefs(state, fresh)
     attacker_body = state[ATTACKER + BODY] if carry else ATTACKER_CONNECT_BODY
     keeper_body = state[KEEPER + BODY] if carry else KEEPER_CONNECT_BODY
     place_player(state, ATTACKER, ax, ay, attacker_body)
     place_player(state, KEEPER, KEEPER_START_X, KEEPER_START_Y, keeper_body)
+    # the beliefs after the placement: a run's first trial has seen this layout
+    reset_attacker_belief(state, fresh)
+    reset_beliefs(state, fresh)
     if fresh:
         reset_view(state)  # the attacker's view of the keeper (perception "librcsc")
     state[CYCLE] = 0.0

@@ -99,7 +99,8 @@ AK_KNOWN = _AK + 12  # 1 while the world model holds it (forgotten at posCount 3
 AV_FACE = _AK + 13  # deg, global: where the next see's cone points (body + neck)
 AV_SINCE_SEE = _AK + 14  # cycles since the last see
 AV_SAW = _AK + 15  # 1 when this cycle had a see
-AV_BALL_COUNT = _AK + 16  # the ball's posCount: cycles since the ball was seen or felt
+AV_BALL_COUNT = _AK + 16  # the attacker's ball posCount: cycles since it saw or felt the ball
+COUNT_CAP = 1000.0  # librcsc's counts stop here
 DIR_COUNT = _AK + 17  # 72 bins of 5 deg: cycles since each direction was in the cone
 N_DIR_BINS = 72
 

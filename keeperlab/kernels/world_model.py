@@ -55,6 +55,7 @@ from .jit import kernel
 from .perception import QUANTIZE_STEP, quantise, seen_position
 from .state import (
     ATTACKER,
+    AV_BALL_COUNT,
     AWM_BVX,
     AWM_BVY,
     AWM_BX,
@@ -67,6 +68,7 @@ from .state import (
     BVY,
     BX,
     BY,
+    COUNT_CAP,
     KEEPER,
     PVX,
     PVY,
@@ -358,7 +360,9 @@ def update_attacker_belief(state, cycle):
     searches once the ball is lost); otherwise the belief is predicted."""
     width = int(state[AWM_VIEW])
     see = cycle % SYNCH_INTERVAL[width] == 0
-    attacker_sees_ball(state, see, attacker_cone_direction(state), 0.5 * SYNCH_CONE[width])
+    state[AV_BALL_COUNT] = min(COUNT_CAP, state[AV_BALL_COUNT] + 1.0)
+    if attacker_sees_ball(state, see, attacker_cone_direction(state), 0.5 * SYNCH_CONE[width]):
+        state[AV_BALL_COUNT] = 0.0
     state[AWM_VIEW] = attacker_view_width(state)
 
 
