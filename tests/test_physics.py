@@ -169,3 +169,20 @@ def test_stamina_recovers_and_effort_drops():
     assert state[A + S.EFFORT] == pytest.approx(1.0 - C.EFFORT_DEC)
     assert state[A + S.RECOVERY] == pytest.approx(1.0 - C.RECOVER_DEC)
     assert state[A + S.STAMINA] == pytest.approx(2000.0 + 45.0 * (1.0 - C.RECOVER_DEC))
+
+
+def test_go_to_point_subtracts_the_speed_as_body_go_to_point2010_does():
+    # doDash (body_go_to_point2010.cpp:524-620): the first speed that covers the distance
+    # from the inertia point in `cycle` cycles, less the present speed. Recorded INTERCEPT
+    # keeper blocking the attacker (one cycle, 1.05 m, moving 0.36 m/cycle): power 54.5.
+    from keeperlab.kernels import skills
+
+    state = make_state(keeper=(0.0, 0.0, 0.0), keeper_vel=(0.36, 0.0))
+    command = np.zeros(3)
+    assert skills.go_to_point(state, S.KEEPER, 1.05, 0.0, 0.1, 100.0, 15.0, 1, command)
+    assert command[0] == cmd.DASH
+    assert abs(command[1] - ((1.05 - 0.36) - 0.36) / 0.006) < 1e-6
+    # with the default 100 cycles a player already moving toward a near target brakes
+    state = make_state(keeper=(0.0, 0.0, 0.0), keeper_vel=(0.5, 0.0))
+    skills.go_to_point(state, S.KEEPER, 1.5, 0.0, 0.1, 100.0, 15.0, 100, command)
+    assert command[0] == cmd.DASH and command[1] < 0.0

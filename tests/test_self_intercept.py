@@ -67,3 +67,23 @@ def test_the_long_step_runs_over_a_ball_off_the_dash_line():
     assert I.SHORT_STEPS < first[I.I_CYCLE] <= I.MAX_CYCLE
     ball_y = first[I.I_BY]
     assert ball_y > 1.085  # the ball's point is farther than the kickable area off the line
+
+
+def test_one_dash_takes_the_full_acceleration_when_the_ball_lies_beyond_it():
+    # predictOneDashAdjust's case (2) (self_intercept_v13.cpp:600-615): a ball 1.3 m ahead
+    # lies beyond one dash's 0.6 m, within control of its end: full power, not the least
+    # power that reaches (the real keepers dash 100 there)
+    state = make_state(ball=(1.3, 0.0), attacker=(0.0, 0.0, 0.0))
+    first = candidates(state, A, False, -52.5)[0]
+    assert first[I.I_CYCLE] == 1 and first[I.I_DASHES] == 1
+    assert first[I.I_POWER] == 100.0 and first[I.I_DIR] == 0.0
+    assert abs(first[I.I_GAP] - 0.7) < 1e-9
+
+
+def test_the_trap_power_takes_the_dash_rate_at_the_global_angle():
+    # getOneStepDashPower's dash rate is dashDirRate(dash_angle.degree()), the global angle:
+    # facing its own goal (180 deg) a player asks for 1 / back_dash_rate of the power
+    east = I._trap_power(0.5, 0.0, 0.0, 1.0, 0.0, 0.6, -0.6)
+    west = I._trap_power(0.5, 0.0, 180.0, 1.0, 180.0, 0.6, -0.6)
+    assert east > 0.0
+    assert abs(west / east - 1.0 / 0.6) < 1e-9

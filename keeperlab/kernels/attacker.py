@@ -72,6 +72,7 @@ from .physics import kick_power_rate, kick_rate_at
 from .self_intercept import I_CYCLE, N_FIELDS, intercept_with, self_intercept
 from .self_intercept import MAX_CANDIDATES as INTERCEPT_CANDIDATES
 from .skills import (
+    GO_TO_CYCLES,
     GO_TO_DIR_THRESHOLD,
     go_to_point,
     normal_dash_power,
@@ -1262,6 +1263,6 @@ def attacker_command(state, command):
         return DECISION_INTERCEPT
     tx, ty = ball_rest_position(state)
     if not go_to_point(state, p, tx, ty, KICKABLE_AREA, normal_dash_power(state, p, False),
-                       GO_TO_DIR_THRESHOLD, False, command):
+                       GO_TO_DIR_THRESHOLD, GO_TO_CYCLES, command):
         turn_to_point(state, p, state[BX], state[BY], command)
     return DECISION_GO_TO

@@ -34,6 +34,7 @@ from .keeper_actions import (
 )
 from .physics import tackle_success_probability
 from .skills import (
+    GO_TO_CYCLES,
     GO_TO_DIR_THRESHOLD,
     go_to_point,
     inertia_final_point,
@@ -281,7 +282,7 @@ def is_chase(path):
 def go_to_own(state, tx, ty, tolerance, power, command):
     """GoToPoint to an own-frame target; False when already there."""
     gx, gy = own(tx, ty)
-    return go_to_point(state, K, gx, gy, tolerance, power, GO_TO_DIR_THRESHOLD, False, command)
+    return go_to_point(state, K, gx, gy, tolerance, power, GO_TO_DIR_THRESHOLD, GO_TO_CYCLES, command)
 
 
 @kernel
@@ -308,7 +309,7 @@ def look_ball_go_to(state, tx, ty, tolerance, power, command):
     target_dir = direction_deg(gx - state[K + PX], gy - state[K + PY])
     ball_dir = direction_deg(state[BX] - state[K + PX], state[BY] - state[K + PY])
     if abs(normalize_deg(target_dir - ball_dir)) < LOOK_BALL_ANGLE:
-        if not go_to_point(state, K, gx, gy, tolerance, power, GO_TO_DIR_THRESHOLD, False, command):
+        if not go_to_point(state, K, gx, gy, tolerance, power, GO_TO_DIR_THRESHOLD, GO_TO_CYCLES, command):
             set_command(command, cmd.TURN, 0.0, 0.0)
         return
     back_dir = normalize_deg(target_dir + 180.0)

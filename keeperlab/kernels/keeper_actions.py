@@ -25,6 +25,7 @@ from .jit import kernel
 from .physics import tackle_success_probability
 from .self_intercept import intercept_command, self_reach_cycle
 from .skills import (
+    GO_TO_CYCLES,
     GO_TO_DIR_THRESHOLD,
     go_to_point,
     normal_dash_power,
@@ -39,6 +40,7 @@ TACKLE_MIN_PROBABILITY = 0.8  # Bhv_BasicTackle(0.8, ...) in Bhv_BasicMove
 INTERCEPT_MARGIN_CYCLES = 3  # Bhv_BasicMove: intercept if self_min < opp_min + 3
 BLOCK_BALL_DISTANCE = 2.0  # m, Body_Intercept2009 kickable-opponent check
 BLOCK_TOLERANCE = 0.1  # m
+BLOCK_CYCLES = 1  # the block is planned to reach the attacker's next position in one cycle
 
 
 @kernel
@@ -115,10 +117,9 @@ def keeper_intercept_at(state, opp_min, command):
         mx = state[k + PX] + state[k + PVX]
         my = state[k + PY] + state[k + PVY]
         if math.hypot(ax - PITCH_HALF_LENGTH, ay) > math.hypot(mx - PITCH_HALF_LENGTH, my):
-            if go_to_point(state, k, ax, ay, BLOCK_TOLERANCE, MAX_POWER, GO_TO_DIR_THRESHOLD,
-                           False, command):
-                return
-            turn_to_point(state, k, state[BX], state[BY], command)
+            # Body_GoToPoint(attack_pos, 0.1, max power, -1, 1 cycle, ...) (:186-217)
+            go_to_point(state, k, ax, ay, BLOCK_TOLERANCE, MAX_POWER, GO_TO_DIR_THRESHOLD,
+                        BLOCK_CYCLES, command)
             return
     intercept_command(state, k, True, PITCH_HALF_LENGTH, opp_min, command)
 
@@ -137,7 +138,7 @@ def keeper_move(state, command):
     ball_d = math.hypot(state[BX] - state[k + PX], state[BY] - state[k + PY])
     tolerance = max(1.0, 0.1 * ball_d)
     if not go_to_point(state, k, FORMATION_GOALIE_HOME_X, FORMATION_GOALIE_HOME_Y, tolerance,
-                       normal_dash_power(state, k, True), GO_TO_DIR_THRESHOLD, False, command):
+                       normal_dash_power(state, k, True), GO_TO_DIR_THRESHOLD, GO_TO_CYCLES, command):
         turn_to_point(state, k, state[BX], state[BY], command)
 
 

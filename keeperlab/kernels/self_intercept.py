@@ -7,8 +7,8 @@ Candidates are found cycle by cycle along the ball's path (no kicks, no noise) f
 (negative: a back dash), the ball's position then, and how far the player ends up from it.
 
 - **one cycle**: the ball comes within reach without a dash (control - 0.15 - 5 % of the
-  ball's speed), or with one dash in any of the eight 45-degree directions, forward or back,
-  at the smallest power in steps of 20 that brings it within control - 0.075;
+  ball's speed, and a kick could stop it), or with one dash in one of the eight 45-degree
+  directions, forward or back, as ``predictOneDash`` chooses it (:func:`_one_dash`);
 - **more cycles**: the turns needed to face the ball's position then (within max(12.5 deg,
   asin(control - 0.25 / distance)), each turn at most 162 / (1 + 5 v) deg, the noise taken
   off), then full-power dashes; a success ends within control - 0.15 of the ball (cycles
@@ -33,11 +33,13 @@ import numpy as np
 from ..constants import (
     BALL_DECAY,
     BALL_RAND,
+    BALL_SIZE,
+    BALL_SPEED_MAX,
     CATCHABLE_REACH,
     DASH_POWER_RATE,
     INERTIA_MOMENT,
     KICKABLE_AREA,
-    MAX_DASH_ACCEL,
+    KICKABLE_MARGIN,
     MAX_MOMENT,
     MAX_POWER,
     PENALTY_AREA_HALF_WIDTH,
@@ -47,6 +49,7 @@ from ..constants import (
     PLAYER_DECAY,
     PLAYER_RAND,
     PLAYER_REAL_SPEED_MAX,
+    PLAYER_SIZE,
     PLAYER_SPEED_MAX,
     RECOVER_DEC_THR,
     STAMINA_MAX,
@@ -64,8 +67,15 @@ from .intercept import (
     player_travel_factor,
 )
 from .jit import kernel
-from .physics import dash_direction_rate
-from .skills import go_to_point, set_command, turn_moment_for, turn_to_point
+from .physics import dash_direction_rate, kick_rate_at
+from .skills import (
+    GO_TO_CYCLES,
+    GO_TO_DIR_THRESHOLD,
+    go_to_point,
+    set_command,
+    turn_moment_for,
+    turn_to_point,
+)
 from .state import BODY, BVX, BVY, BX, BY, EFFORT, PVX, PVY, PX, PY, STAMINA
 
 MAX_CYCLE = 30  # InterceptTable MAX_CYCLE
@@ -86,6 +96,12 @@ RUN_OVER_MARGIN = 0.1  # m (self_intercept_v13.cpp:2403)
 I_CYCLE, I_TURNS, I_DASHES, I_POWER, I_DIR, I_BX, I_BY, I_GAP, I_SX, I_SY, I_FINAL = range(11)
 N_FIELDS = 11
 MAX_CANDIDATES = 2 * MAX_CYCLE + 20
+# the one-dash step (predictOneDash, self_intercept_v13.cpp:310-862)
+ONE_DASH_ANGLE_STEP = 45.0  # deg, the server's dash_angle_step
+ONE_DASH_CONTROL_MARGIN = 0.075  # m inside the control area (predictOneDashAdjust)
+ONE_DASH_STOP_MARGIN = 1.1  # predictNoDash: the kick must beat the ball's speed by 10 %
+TRAP_FORWARD = PLAYER_SIZE + 0.5 * KICKABLE_MARGIN + BALL_SIZE  # 0.735 m, best_ctrl_dist_forward
+TRAP_BACKWARD = PLAYER_SIZE + 0.3 * KICKABLE_MARGIN + BALL_SIZE  # 0.595 m, best_ctrl_dist_backward
 
 
 @kernel
@@ -165,6 +181,162 @@ def _after_dashes(state, p, turns, dashes, ux, uy, power):
 
 
 @kernel
+def _can_stop(state, bx, by, mx, my, body, gap):
+    """``predictNoDash``'s kick check (self_intercept_v13.cpp:262-280): a player that is not a
+    goalie must be able to stop the ball it lets come to it."""
+    if gap <= PLAYER_SIZE + BALL_SIZE:
+        return True
+    rate = kick_rate_at(gap, normalize_deg(direction_deg(bx - mx, by - my) - body))
+    speed = math.hypot(state[BVX], state[BVY]) * BALL_DECAY
+    return MAX_POWER * rate > speed * BALL_DECAY * ONE_DASH_STOP_MARGIN
+
+
+@kernel
+def _capped_accel(vx, vy, ax, ay):
+    """``PlayerType::normalizeAccel`` (player_type.cpp:743-760): a dash acceleration cut so
+    that the new velocity stays within player_speed_max."""
+    if (vx + ax) ** 2 + (vy + ay) ** 2 <= PLAYER_SPEED_MAX**2 + 0.0001:
+        return ax, ay
+    length = math.hypot(ax, ay)
+    ux, uy = ax / length, ay / length
+    along = vx * ux + vy * uy
+    across = -vx * uy + vy * ux
+    x = math.sqrt(PLAYER_SPEED_MAX**2 - across * across) - along
+    return ux * x, uy * x
+
+
+@kernel
+def _segment_distance(ax, bx, px, py):
+    """Distance from (px, py) to the segment from (ax, 0) to (bx, 0)."""
+    lo, hi = min(ax, bx), max(ax, bx)
+    x = min(max(px, lo), hi)
+    return math.hypot(px - x, py)
+
+
+@kernel
+def _trap_power(rel_x, rel_y, global_angle, effort, body, forward_x, back_x):
+    """``getOneStepDashPower`` (self_intercept_v13.cpp:706-862): the least power, over six
+    accelerations from the one leaving the ball 0.735 m ahead to the one leaving it 0.595 m
+    behind, that one dash can give; else the front or the back one, the front first for a
+    player facing the opponent's half (|body| < 45), else the nearer. Its dash rate is taken
+    at the *global* dash angle (``dashDirRate(dash_angle.degree())``, as the source has it), so a
+    player facing its own goal asks for up to 1 / 0.6 of the power it needs (the server cuts
+    the command at 100). -1000 when none."""
+    angle = ONE_DASH_ANGLE_STEP * np.rint(normalize_deg(global_angle) / ONE_DASH_ANGLE_STEP)
+    rate = DASH_POWER_RATE * effort * dash_direction_rate(angle)
+    if abs(rel_y) > TRAP_FORWARD:
+        return rel_x / rate
+    front = rel_x - math.sqrt(TRAP_FORWARD**2 - rel_y**2)
+    # past 0.595 m sideways the source's square root of a negative is NaN: no trap behind
+    behind_ok = abs(rel_y) <= TRAP_BACKWARD
+    back = rel_x + math.sqrt(TRAP_BACKWARD**2 - rel_y**2) if behind_ok else 0.0
+    if behind_ok:
+        best = 10000.0
+        step = (back - front) / 5.0
+        accel = front
+        while accel < back + 0.01:
+            if (accel >= 0.0 and forward_x > accel) or (accel < 0.0 and back_x < accel):
+                power = accel / rate
+                if abs(power) < abs(best):
+                    best = power
+            accel += step
+            if step <= 0.0:
+                break
+        if best < 1000.0:
+            return best
+    first, second = front, back
+    if behind_ok:
+        if abs(normalize_deg(body)) < 45.0:
+            if back > front:
+                first, second = back, front
+        elif abs(back) < abs(front):
+            first, second = back, front
+    for i in range(2 if behind_ok else 1):
+        x = first if i == 0 else second
+        if x >= 0.0 and forward_x > x:
+            return x / rate
+        if x < 0.0 and back_x < x:
+            return x / rate
+    return -1000.0
+
+
+@kernel
+def _one_dash(state, p, control, bx, by, out, n):
+    """``predictOneDash`` with ``predictOneDashAdjust`` (self_intercept_v13.cpp:310-704): in each
+    of the eight 45-degree dash directions (from -180), with the forward and back
+    accelerations that keep stamina above the recovery threshold (and at full power when
+    those fail), the dash that brings the ball (its next position) within control - 0.075:
+    the ball beside the dash line within one dash's reach by :func:`_trap_power`, else the
+    full acceleration that reaches it, else the one that matches it along the line. Of those,
+    while both leave the ball within max(control - 0.2 - ball noise, 0.665 m) the one saving
+    more stamina, else the one ending nearer the ball (the first in order on a tie). Appends
+    the candidate row and returns the new count."""
+    px, py = state[p + PX], state[p + PY]
+    vx, vy = state[p + PVX], state[p + PVY]
+    body = state[p + BODY]
+    effort = state[p + EFFORT]
+    stamina = state[p + STAMINA]
+    mx, my = px + vx, py + vy
+    control_buf = control - ONE_DASH_CONTROL_MARGIN
+    found = False
+    best_power = best_dir = best_dist = best_stamina = best_x = best_y = 0.0
+    safety = max(control - 0.2 - math.hypot(state[BVX], state[BVY]) * BALL_RAND,
+                 PLAYER_SIZE + BALL_SIZE + 0.4 * KICKABLE_MARGIN)
+    for k in range(8):
+        direction = -180.0 + ONE_DASH_ANGLE_STEP * k
+        angle = body + direction
+        rate = DASH_POWER_RATE * effort * dash_direction_rate(direction)
+        ux, uy = unit_deg(angle)
+        rel_x = (bx - mx) * ux + (by - my) * uy
+        rel_y = -(bx - mx) * uy + (by - my) * ux
+        forward = min(max(stamina - STAMINA_SAFETY, 0.0), MAX_POWER)
+        back = min(max((stamina - STAMINA_SAFETY) * -0.5, -MAX_POWER), 0.0)
+        power = -1000.0
+        for attempt in range(2):
+            if attempt == 1:
+                if abs(forward - MAX_POWER) < 1.0 and abs(back + MAX_POWER) < 1.0:
+                    break
+                forward, back = MAX_POWER, -MAX_POWER
+            fx, fy = _capped_accel(vx, vy, forward * rate * ux, forward * rate * uy)
+            gx, gy = _capped_accel(vx, vy, back * rate * ux, back * rate * uy)
+            forward_x = fx * ux + fy * uy
+            back_x = gx * ux + gy * uy
+            if abs(rel_y) > control_buf or \
+                    _segment_distance(forward_x, back_x, rel_x, rel_y) > control_buf:
+                continue
+            if back_x < rel_x < forward_x:
+                power = _trap_power(rel_x, rel_y, angle, effort, body, forward_x, back_x)
+            if power < -999.0 and forward_x < rel_x and \
+                    math.hypot(rel_x - forward_x, rel_y) < control_buf:
+                power = forward_x / rate
+            if power < -999.0 and rel_x < back_x and math.hypot(rel_x - back_x, rel_y) < control_buf:
+                power = back_x / rate
+            if power < -999.0 and back_x < rel_x < forward_x:
+                power = rel_x / rate
+            if power >= -999.0:
+                break
+        if power < -999.0:
+            continue
+        sx = mx + power * rate * ux
+        sy = my + power * rate * uy
+        dist = math.hypot(sx - bx, sy - by)
+        left = stamina - (power if power > 0.0 else -2.0 * power)
+        if not found:
+            better = True
+        elif best_dist < safety and dist < safety:
+            better = best_stamina < left
+        else:
+            better = best_dist > dist or (abs(best_dist - dist) < 0.001 and best_stamina < left)
+        if better:
+            found = True
+            best_power, best_dir, best_dist, best_stamina = power, direction, dist, left
+            best_x, best_y = sx, sy
+    if found:
+        n = _row(out, n, 1, 0, 1, best_power, best_dir, bx, by, best_dist, best_x, best_y)
+    return n
+
+
+@kernel
 def self_intercept(state, p, goalie, toward_goal, out, first_only=False):
     """The candidates (rows of ``out``) of player block ``p``; returns how many, ordered by
     cycle then turns. ``toward_goal`` is the defended goal's x (+52.5 for the keeper) for the
@@ -182,32 +354,12 @@ def self_intercept(state, p, goalie, toward_goal, out, first_only=False):
     mx, my = px + pvx, py + pvy
     control = control_radius(bx, by, goalie)
     gap = math.hypot(bx - mx, by - my)
-    if gap <= control - CONTROL_BUFFER - 0.05 * ball_speed:
-        n = _row(out, n, 1, 1, 0, 0.0, 0.0, bx, by, gap, mx, my)
-    elif gap < control - 0.075 + MAX_DASH_ACCEL:  # one dash moves at most 0.6 m
-        best_gap = control - 0.075
-        best_power = 0.0
-        best_dir = 0.0
-        found = False
-        for k in range(8):
-            direction = -180.0 + 45.0 * k
-            rate = dash_direction_rate(direction)
-            ux, uy = unit_deg(body + direction)
-            for sign in (1.0, -1.0):
-                for step in range(1, 6):
-                    power = sign * 20.0 * step
-                    cost = power if power > 0.0 else -2.0 * power
-                    if cost > state[p + STAMINA] - STAMINA_SAFETY:
-                        break
-                    accel = abs(power) * rate * DASH_POWER_RATE * state[p + EFFORT] * sign
-                    ex = mx + accel * ux
-                    ey = my + accel * uy
-                    g = math.hypot(bx - ex, by - ey)
-                    if g < best_gap and (not found or abs(power) < abs(best_power)):
-                        best_gap, best_power, best_dir, found = g, power, direction, True
-                        break
-        if found:
-            n = _row(out, n, 1, 0, 1, best_power, best_dir, bx, by, best_gap, mx, my)
+    if math.hypot(state[BX] - px, state[BY] - py) <= BALL_SPEED_MAX + PLAYER_REAL_SPEED_MAX + control:
+        if gap <= control - CONTROL_BUFFER - BALL_RAND * ball_speed and \
+                (control > KICKABLE_AREA or _can_stop(state, bx, by, mx, my, body, gap)):
+            n = _row(out, n, 1, 1, 0, 0.0, 0.0, bx, by, gap, mx, my)
+        else:
+            n = _one_dash(state, p, control, bx, by, out, n)
     if first_only and n > 0:
         return n
     # more cycles
@@ -431,9 +583,9 @@ def intercept_with(state, p, goalie, toward_goal, opp_min, out, n, command):
     i = best_intercept(state, p, goalie, toward_goal, opp_min, out, n)
     cycle = int(out[i, I_CYCLE])
     if out[i, I_FINAL] > 0.0:
-        if not go_to_point(state, p, out[i, I_BX], out[i, I_BY], FINAL_POINT_TOLERANCE,
-                           MAX_POWER, 15.0, False, command):
-            turn_to_point(state, p, state[BX], state[BY], command)
+        # Body_GoToPoint(final point, 2.0, max power) whatever it does (:77-91)
+        go_to_point(state, p, out[i, I_BX], out[i, I_BY], FINAL_POINT_TOLERANCE, MAX_POWER,
+                    GO_TO_DIR_THRESHOLD, GO_TO_CYCLES, command)
         return cycle
     face_x = -FACE_X if toward_goal > 0.0 else FACE_X
     if out[i, I_DASHES] == 0:
@@ -451,7 +603,13 @@ def intercept_with(state, p, goalie, toward_goal, opp_min, out, n, command):
             target - state[p + BODY])), 0.0)
         return cycle
     if cycle == 1:
-        set_command(command, cmd.DASH, out[i, I_POWER], out[i, I_DIR])
+        # save recovery (body_intercept2009.cpp:159-173): a dash that would take stamina
+        # below the threshold is a turn of 0 instead
+        cost = out[i, I_POWER] if out[i, I_POWER] > 0.0 else -2.0 * out[i, I_POWER]
+        if state[p + STAMINA] - cost < STAMINA_SAFETY:
+            set_command(command, cmd.TURN, 0.0, 0.0)
+        else:
+            set_command(command, cmd.DASH, out[i, I_POWER], out[i, I_DIR])
         return cycle
     power = out[i, I_POWER]
     ux, uy = unit_deg(state[p + BODY])

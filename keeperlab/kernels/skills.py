@@ -11,6 +11,7 @@ from ..constants import (
     MAX_MOMENT,
     MAX_POWER,
     PLAYER_DECAY,
+    PLAYER_SPEED_MAX,
     RECOVER_DEC_THR,
     STAMINA_INC_MAX,
     STAMINA_MAX,
@@ -18,9 +19,17 @@ from ..constants import (
 from . import commands as cmd
 from .geometry import direction_deg, normalize_deg
 from .jit import kernel
+from .physics import dash_direction_rate
 from .state import BODY, BX, EFFORT, PVX, PVY, PX, PY, RECOVER_MODE, RECOVERY, STAMINA
 
 GO_TO_DIR_THRESHOLD = 15.0  # deg, librcsc Body_GoToPoint default angle threshold
+GO_TO_CYCLES = 100  # Body_GoToPoint2010's default reach cycle (body_go_to_point2010.h)
+ADJUSTABLE_DISTANCE = 1.0  # m beyond the tolerance for an omni dash (body_go_to_point2010.cpp:56)
+ADJUST_MAX_ANGLE = 100.0  # deg: omni dashes up to 100 deg off the body ("Magic Number")
+BACK_MODE_DISTANCE = 2.0  # m: a target this near and behind is approached backwards (doTurn)
+BACK_MODE_STAMINA = 500.0  # stamina above the recovery threshold the back mode needs
+GO_TO_MIN_ACCEL = 0.05  # m/cycle^2: a smaller required acceleration is no dash (doDash)
+ILLEGAL_POWER = -360.0  # doAdjustDash's "no first dash" marker
 STAMINA_RESERVE = RECOVER_DEC_THR * STAMINA_MAX + 1.0  # stamina kept by safety dash power
 NORMAL_DASH_RATE = 1.7  # Strategy::get_normal_dash_power: min(1.7 x stamina_inc, max power)
 RECOVER_MODE_ENTER = 0.5  # recover mode below 0.5 stamina_max (HFO src/strategy.cpp:1167) ...
@@ -103,27 +112,135 @@ def inertia_final_point(state, p):
 
 
 @kernel
-def go_to_point(state, p, tx, ty, tolerance, max_power, dir_threshold, back_ok, command):
-    """librcsc ``Body_GoToPoint``: turn when the target direction is off by more than
-    max(dir_threshold, asin(tolerance / distance)), otherwise dash with the power needed to
-    bring the inertia end point onto the target (at most ``max_power``, stamina-limited).
-    With ``back_ok`` a target behind the body is approached by dashing backwards.
-    Returns False, issuing nothing, when the inertia end point is within ``tolerance``.
-    """
-    ix, iy = inertia_final_point(state, p)
+def _adjust_dash(state, p, rel_x, rel_y, tolerance, max_power, dir_threshold, cycle, command):
+    """``Body_GoToPoint2010::doAdjustDash`` (body_go_to_point2010.cpp:225-433): a target within
+    ``tolerance`` + 1 m of the inertia point, sideways by ``tolerance`` or more and more than
+    ``dir_threshold`` off the body, is approached by an omni-directional dash (+-45, +-90 deg,
+    within 90 deg of it) of up to 3 dashes planned, the first sent, when that ends within
+    ``tolerance``: the nearest end (within 0.1 m or tied: the fewest dashes or most stamina).
+    (rel_x, rel_y): the target from the inertia point in the body frame. True when it dashed."""
+    if rel_x * rel_x + rel_y * rel_y > (tolerance + ADJUSTABLE_DISTANCE) ** 2:
+        return False
+    if abs(rel_y) < tolerance:
+        return False
+    target_angle = direction_deg(rel_x, rel_y)
+    if abs(target_angle) < dir_threshold:
+        return False
+    body = state[p + BODY]
+    ux, uy = math.cos(math.radians(body)), math.sin(math.radians(body))
+    vel_x = state[p + PVX] * ux + state[p + PVY] * uy
+    vel_y = -state[p + PVX] * uy + state[p + PVY] * ux
+    best_dir = -360.0
+    best_dist = 1e6
+    best_cycle = 1000
+    best_power = 0.0
+    best_stamina = 0.0
+    decay_n = PLAYER_DECAY**cycle
+    for k in range(8):
+        direction = -180.0 + 45.0 * k
+        if abs(direction) < 0.5 or abs(direction) > ADJUST_MAX_ANGLE:
+            continue
+        if abs(normalize_deg(direction - target_angle)) > 90.0:
+            continue
+        rate = state[p + EFFORT] * DASH_POWER_RATE * dash_direction_rate(direction)
+        dx, dy = math.cos(math.radians(direction)), math.sin(math.radians(direction))
+        # the player's own inertia in the body frame, then the dashes
+        f = (1.0 - decay_n) / (1.0 - PLAYER_DECAY)
+        x, y = vel_x * f, vel_y * f
+        mvx, mvy = vel_x, vel_y
+        stamina = state[p + STAMINA]
+        first = ILLEGAL_POWER
+        planned = 0
+        for i in range(min(3, cycle)):
+            need_x, need_y = rel_x - x, rel_y - y
+            along = need_x * dx + need_y * dy
+            n = cycle - i
+            accel = along * (1.0 - PLAYER_DECAY) / (1.0 - PLAYER_DECAY**n)
+            if accel < 0.01:
+                break
+            available = max(0.0, stamina - STAMINA_RESERVE)
+            power = min(min(available, max_power), accel / rate, MAX_POWER)
+            if i == 0:
+                first = power
+            mvx += power * rate * dx
+            mvy += power * rate * dy
+            x += mvx
+            y += mvy
+            mvx *= PLAYER_DECAY
+            mvy *= PLAYER_DECAY
+            stamina -= power
+            planned = i + 1
+        if first == ILLEGAL_POWER:
+            continue
+        dist = math.hypot(x - rel_x, y - rel_y)
+        if dist < tolerance:
+            update = False
+            if dist < 0.1 or abs(dist - best_dist) < 0.001:
+                update = planned < best_cycle or stamina > best_stamina
+            elif dist < best_dist:
+                update = True
+            if update:
+                best_dir, best_dist, best_cycle, best_power, best_stamina = \
+                    direction, dist, planned, first, stamina
+    if best_dir == -360.0:
+        return False
+    set_command(command, cmd.DASH, best_power, best_dir)
+    return True
+
+
+@kernel
+def go_to_point(state, p, tx, ty, tolerance, max_power, dir_threshold, cycle, command):
+    """librcsc ``Body_GoToPoint2010`` (body_go_to_point2010.cpp:65-620) to reach (tx, ty) in
+    ``cycle`` cycles (100: the callers' default, the inertia's end): nothing to do within
+    ``tolerance`` of the inertia point after ``cycle`` cycles; else an omni-directional dash
+    to a target near and to the side (:func:`_adjust_dash`); else a turn when the target is
+    off by more than max(dir_threshold, asin(tolerance / distance)), the back turned to it
+    (a back dash follows) when it is within 2 m, beyond one turn and behind; else the dash
+    whose first speed covers the distance in ``cycle`` cycles, less the present speed once
+    more (the source subtracts the velocity from a distance already measured from the
+    inertia point), at most ``max_power``, stamina-limited. Returns False, with a turn of 0
+    as the source's dummy command, when it did nothing. The goal-post detour
+    (``checkGoalPost``) is left out."""
+    if abs(max_power) < 0.1:
+        set_command(command, cmd.TURN, 0.0, 0.0)
+        return False
+    f = (1.0 - PLAYER_DECAY**cycle) / (1.0 - PLAYER_DECAY)
+    ix = state[p + PX] + state[p + PVX] * f
+    iy = state[p + PY] + state[p + PVY] * f
     d = math.hypot(tx - ix, ty - iy)
     if d < tolerance:
+        set_command(command, cmd.TURN, 0.0, 0.0)
         return False
-    target_dir = direction_deg(tx - state[p + PX], ty - state[p + PY])
-    error = normalize_deg(target_dir - state[p + BODY])
-    threshold = max(dir_threshold, math.degrees(math.asin(min(1.0, tolerance / d))))
-    sign = 1.0
-    if back_ok and abs(error) > 180.0 - threshold:
-        sign = -1.0
-    elif abs(error) > threshold:
-        turn_to_angle(state, p, target_dir, command)
+    body = state[p + BODY]
+    ux, uy = math.cos(math.radians(body)), math.sin(math.radians(body))
+    rel_x = (tx - ix) * ux + (ty - iy) * uy
+    rel_y = -(tx - ix) * uy + (ty - iy) * ux
+    if _adjust_dash(state, p, rel_x, rel_y, tolerance, max_power, dir_threshold, cycle, command):
         return True
-    needed = d * (1.0 - PLAYER_DECAY) / (state[p + EFFORT] * DASH_POWER_RATE)
-    power = safety_dash_power(state, p, sign * min(max_power, needed))
+    speed = math.hypot(state[p + PVX], state[p + PVY])
+    turn = normalize_deg(direction_deg(tx - ix, ty - iy) - body)
+    back = False
+    if abs(turn) > MAX_MOMENT / (1.0 + INERTIA_MOMENT * speed) and abs(turn) > 90.0 and \
+            d < BACK_MODE_DISTANCE and state[p + STAMINA] > STAMINA_RESERVE - 1.0 + BACK_MODE_STAMINA:
+        back = True
+        turn = normalize_deg(turn + 180.0)
+    threshold = 180.0
+    if tolerance < d:
+        threshold = math.degrees(math.asin(tolerance / d))
+    threshold = max(dir_threshold, threshold)
+    if abs(turn) >= threshold:
+        set_command(command, cmd.TURN, turn_moment_for(state, p, turn), 0.0)
+        return True
+    sign = -1.0 if back else 1.0
+    along = ((tx - ix) * ux + (ty - iy) * uy) * sign
+    first_speed = along * (1.0 - PLAYER_DECAY) / (1.0 - PLAYER_DECAY**cycle)
+    first_speed = min(max(first_speed, -PLAYER_SPEED_MAX), PLAYER_SPEED_MAX)
+    vel_along = (state[p + PVX] * ux + state[p + PVY] * uy) * sign
+    accel = first_speed - vel_along
+    if abs(accel) < GO_TO_MIN_ACCEL:
+        set_command(command, cmd.TURN, 0.0, 0.0)
+        return False
+    power = min(accel / (state[p + EFFORT] * DASH_POWER_RATE), max_power) * sign
+    power = safety_dash_power(state, p, min(max(power, -MAX_POWER), MAX_POWER))
     set_command(command, cmd.DASH, power, 0.0)
     return True
