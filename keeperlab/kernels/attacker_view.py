@@ -198,7 +198,6 @@ def predict_keeper(state):
         state[AK_KNOWN] = 0.0
     for i in range(N_DIR_BINS):
         state[DIR_COUNT + i] = min(DIR_COUNT_CAP, state[DIR_COUNT + i] + 1.0)
-    state[AV_BALL_COUNT] = min(COUNT_CAP, state[AV_BALL_COUNT] + 1.0)
     state[AV_SINCE_SEE] += 1.0
 
 
@@ -545,8 +544,7 @@ def update_attacker_view(state):
         state[AV_SINCE_SEE] = 0.0
     width = SYNCH_CONE[int(state[AWM_VIEW])]
     face = state[AV_FACE]
-    if attacker_sees_ball(state, see, face, 0.5 * width):
-        state[AV_BALL_COUNT] = 0.0
+    attacker_sees_ball(state, see, face, 0.5 * width)
     if see:
         see_keeper(state, face, width)
         clear_seen_directions(state, face, width)

@@ -36,6 +36,7 @@ from ..constants import (
     BALL_SIZE,
     BALL_SPEED_MAX,
     CATCHABLE_REACH,
+    DASH_ANGLE_STEP,
     DASH_POWER_RATE,
     INERTIA_MOMENT,
     KICKABLE_AREA,
@@ -97,7 +98,6 @@ I_CYCLE, I_TURNS, I_DASHES, I_POWER, I_DIR, I_BX, I_BY, I_GAP, I_SX, I_SY, I_FIN
 N_FIELDS = 11
 MAX_CANDIDATES = 2 * MAX_CYCLE + 20
 # the one-dash step (predictOneDash, self_intercept_v13.cpp:310-862)
-ONE_DASH_ANGLE_STEP = 45.0  # deg, the server's dash_angle_step
 ONE_DASH_CONTROL_MARGIN = 0.075  # m inside the control area (predictOneDashAdjust)
 ONE_DASH_STOP_MARGIN = 1.1  # predictNoDash: the kick must beat the ball's speed by 10 %
 TRAP_FORWARD = PLAYER_SIZE + 0.5 * KICKABLE_MARGIN + BALL_SIZE  # 0.735 m, best_ctrl_dist_forward
@@ -129,6 +129,12 @@ def _row(out, n, cycle, turns, dashes, power, direction, bx, by, gap, sx, sy, fi
 
 
 @kernel
+def _dash_cost(power):
+    """The stamina a dash of ``power`` takes (a back dash twice its power)."""
+    return power if power > 0.0 else -2.0 * power
+
+
+@kernel
 def _turns_needed(angle, speed, margin):
     """Turns (at 162 / (1 + 5 v) each, v decaying) to bring an angle error within
     ``margin``; and the speed left."""
@@ -149,7 +155,7 @@ def _after_dashes(state, p, turns, dashes, ux, uy, power):
     x, y = state[p + PX], state[p + PY]
     vx, vy = state[p + PVX], state[p + PVY]
     stamina = state[p + STAMINA]
-    cost = power if power > 0.0 else -2.0 * power
+    cost = _dash_cost(power)
     if stamina - STAMINA_SAFETY >= cost * dashes and abs(power) >= MAX_POWER:
         coast = player_travel_factor(turns)
         slowed = player_decay_power(turns)
@@ -222,7 +228,7 @@ def _trap_power(rel_x, rel_y, global_angle, effort, body, forward_x, back_x):
     at the *global* dash angle (``dashDirRate(dash_angle.degree())``, as the source has it), so a
     player facing its own goal asks for up to 1 / 0.6 of the power it needs (the server cuts
     the command at 100). -1000 when none."""
-    angle = ONE_DASH_ANGLE_STEP * np.rint(normalize_deg(global_angle) / ONE_DASH_ANGLE_STEP)
+    angle = DASH_ANGLE_STEP * np.rint(normalize_deg(global_angle) / DASH_ANGLE_STEP)
     rate = DASH_POWER_RATE * effort * dash_direction_rate(angle)
     if abs(rel_y) > TRAP_FORWARD:
         return rel_x / rate
@@ -283,7 +289,7 @@ def _one_dash(state, p, control, bx, by, out, n):
     safety = max(control - 0.2 - math.hypot(state[BVX], state[BVY]) * BALL_RAND,
                  PLAYER_SIZE + BALL_SIZE + 0.4 * KICKABLE_MARGIN)
     for k in range(8):
-        direction = -180.0 + ONE_DASH_ANGLE_STEP * k
+        direction = -180.0 + DASH_ANGLE_STEP * k
         angle = body + direction
         rate = DASH_POWER_RATE * effort * dash_direction_rate(direction)
         ux, uy = unit_deg(angle)
@@ -320,7 +326,7 @@ def _one_dash(state, p, control, bx, by, out, n):
         sx = mx + power * rate * ux
         sy = my + power * rate * uy
         dist = math.hypot(sx - bx, sy - by)
-        left = stamina - (power if power > 0.0 else -2.0 * power)
+        left = stamina - _dash_cost(power)
         if not found:
             better = True
         elif best_dist < safety and dist < safety:
@@ -605,8 +611,7 @@ def intercept_with(state, p, goalie, toward_goal, opp_min, out, n, command):
     if cycle == 1:
         # save recovery (body_intercept2009.cpp:159-173): a dash that would take stamina
         # below the threshold is a turn of 0 instead
-        cost = out[i, I_POWER] if out[i, I_POWER] > 0.0 else -2.0 * out[i, I_POWER]
-        if state[p + STAMINA] - cost < STAMINA_SAFETY:
+        if state[p + STAMINA] - _dash_cost(out[i, I_POWER]) < STAMINA_SAFETY:
             set_command(command, cmd.TURN, 0.0, 0.0)
         else:
             set_command(command, cmd.DASH, out[i, I_POWER], out[i, I_DIR])
@@ -624,7 +629,7 @@ def intercept_with(state, p, goalie, toward_goal, opp_min, out, n, command):
     if cycle >= 4 and (abs(rel_x) < 0.5 or abs(power) < 5.0):
         turn_to_point(state, p, face_x, 0.75 * state[p + PY], command)
         return cycle
-    cost = power if power > 0.0 else -2.0 * power
+    cost = _dash_cost(power)
     available = max(0.0, state[p + STAMINA] - STAMINA_SAFETY)
     if cost > available:
         power = available if power > 0.0 else -0.5 * available

@@ -6,6 +6,7 @@ Global frame, metres, degrees.
 import math
 
 from ..constants import (
+    DASH_ANGLE_STEP,
     DASH_POWER_RATE,
     INERTIA_MOMENT,
     MAX_MOMENT,
@@ -17,7 +18,7 @@ from ..constants import (
     STAMINA_MAX,
 )
 from . import commands as cmd
-from .geometry import direction_deg, normalize_deg
+from .geometry import direction_deg, normalize_deg, unit_deg
 from .jit import kernel
 from .physics import dash_direction_rate
 from .state import BODY, BX, EFFORT, PVX, PVY, PX, PY, RECOVER_MODE, RECOVERY, STAMINA
@@ -29,7 +30,6 @@ ADJUST_MAX_ANGLE = 100.0  # deg: omni dashes up to 100 deg off the body ("Magic 
 BACK_MODE_DISTANCE = 2.0  # m: a target this near and behind is approached backwards (doTurn)
 BACK_MODE_STAMINA = 500.0  # stamina above the recovery threshold the back mode needs
 GO_TO_MIN_ACCEL = 0.05  # m/cycle^2: a smaller required acceleration is no dash (doDash)
-ILLEGAL_POWER = -360.0  # doAdjustDash's "no first dash" marker
 STAMINA_RESERVE = RECOVER_DEC_THR * STAMINA_MAX + 1.0  # stamina kept by safety dash power
 NORMAL_DASH_RATE = 1.7  # Strategy::get_normal_dash_power: min(1.7 x stamina_inc, max power)
 RECOVER_MODE_ENTER = 0.5  # recover mode below 0.5 stamina_max (HFO src/strategy.cpp:1167) ...
@@ -126,8 +126,7 @@ def _adjust_dash(state, p, rel_x, rel_y, tolerance, max_power, dir_threshold, cy
     target_angle = direction_deg(rel_x, rel_y)
     if abs(target_angle) < dir_threshold:
         return False
-    body = state[p + BODY]
-    ux, uy = math.cos(math.radians(body)), math.sin(math.radians(body))
+    ux, uy = unit_deg(state[p + BODY])
     vel_x = state[p + PVX] * ux + state[p + PVY] * uy
     vel_y = -state[p + PVX] * uy + state[p + PVY] * ux
     best_dir = -360.0
@@ -135,22 +134,21 @@ def _adjust_dash(state, p, rel_x, rel_y, tolerance, max_power, dir_threshold, cy
     best_cycle = 1000
     best_power = 0.0
     best_stamina = 0.0
-    decay_n = PLAYER_DECAY**cycle
+    # the player's own inertia over the reach cycle, in the body frame
+    f = (1.0 - PLAYER_DECAY**cycle) / (1.0 - PLAYER_DECAY)
     for k in range(8):
-        direction = -180.0 + 45.0 * k
+        direction = -180.0 + DASH_ANGLE_STEP * k
         if abs(direction) < 0.5 or abs(direction) > ADJUST_MAX_ANGLE:
             continue
         if abs(normalize_deg(direction - target_angle)) > 90.0:
             continue
         rate = state[p + EFFORT] * DASH_POWER_RATE * dash_direction_rate(direction)
-        dx, dy = math.cos(math.radians(direction)), math.sin(math.radians(direction))
-        # the player's own inertia in the body frame, then the dashes
-        f = (1.0 - decay_n) / (1.0 - PLAYER_DECAY)
+        dx, dy = unit_deg(direction)
         x, y = vel_x * f, vel_y * f
         mvx, mvy = vel_x, vel_y
         stamina = state[p + STAMINA]
-        first = ILLEGAL_POWER
-        planned = 0
+        first = 0.0
+        planned = 0  # no first dash: nothing to send in this direction
         for i in range(min(3, cycle)):
             need_x, need_y = rel_x - x, rel_y - y
             along = need_x * dx + need_y * dy
@@ -170,7 +168,7 @@ def _adjust_dash(state, p, rel_x, rel_y, tolerance, max_power, dir_threshold, cy
             mvy *= PLAYER_DECAY
             stamina -= power
             planned = i + 1
-        if first == ILLEGAL_POWER:
+        if planned == 0:
             continue
         dist = math.hypot(x - rel_x, y - rel_y)
         if dist < tolerance:
@@ -212,7 +210,7 @@ def go_to_point(state, p, tx, ty, tolerance, max_power, dir_threshold, cycle, co
         set_command(command, cmd.TURN, 0.0, 0.0)
         return False
     body = state[p + BODY]
-    ux, uy = math.cos(math.radians(body)), math.sin(math.radians(body))
+    ux, uy = unit_deg(body)
     rel_x = (tx - ix) * ux + (ty - iy) * uy
     rel_y = -(tx - ix) * uy + (ty - iy) * ux
     if _adjust_dash(state, p, rel_x, rel_y, tolerance, max_power, dir_threshold, cycle, command):
@@ -232,7 +230,7 @@ def go_to_point(state, p, tx, ty, tolerance, max_power, dir_threshold, cycle, co
         set_command(command, cmd.TURN, turn_moment_for(state, p, turn), 0.0)
         return True
     sign = -1.0 if back else 1.0
-    along = ((tx - ix) * ux + (ty - iy) * uy) * sign
+    along = rel_x * sign
     first_speed = along * (1.0 - PLAYER_DECAY) / (1.0 - PLAYER_DECAY**cycle)
     first_speed = min(max(first_speed, -PLAYER_SPEED_MAX), PLAYER_SPEED_MAX)
     vel_along = (state[p + PVX] * ux + state[p + PVY] * uy) * sign

@@ -317,7 +317,9 @@ def attacker_cone_direction(state):
 def attacker_sees_ball(state, see, cone_dir, half):
     """The attacker's belief of the ball after this cycle, with a see (``see``) through a cone
     of half-width ``half`` pointing at ``cone_dir`` (deg) or none: seen within 3 m or in the
-    cone, quantised; a ghost twice is forgotten; else predicted. True when seen."""
+    cone, quantised; a ghost twice is forgotten; else predicted. Its ball count
+    (``AV_BALL_COUNT``) counts the cycles since it was seen. True when seen."""
+    state[AV_BALL_COUNT] = min(COUNT_CAP, state[AV_BALL_COUNT] + 1.0)
     a = ATTACKER
     ax, ay = state[a + PX], state[a + PY]
     true_d = math.hypot(state[BX] - ax, state[BY] - ay)
@@ -335,6 +337,7 @@ def attacker_sees_ball(state, see, cone_dir, half):
         state[AWM_BX], state[AWM_BY], state[AWM_BVX], state[AWM_BVY] = bx, by, vx, vy
         state[AWM_MISSES] = 0.0
         state[AWM_LOST] = 0.0
+        state[AV_BALL_COUNT] = 0.0
         return True
     if see and state[AWM_LOST] == 0.0:
         bel_d = math.hypot(state[AWM_BX] - ax, state[AWM_BY] - ay)
@@ -360,9 +363,7 @@ def update_attacker_belief(state, cycle):
     searches once the ball is lost); otherwise the belief is predicted."""
     width = int(state[AWM_VIEW])
     see = cycle % SYNCH_INTERVAL[width] == 0
-    state[AV_BALL_COUNT] = min(COUNT_CAP, state[AV_BALL_COUNT] + 1.0)
-    if attacker_sees_ball(state, see, attacker_cone_direction(state), 0.5 * SYNCH_CONE[width]):
-        state[AV_BALL_COUNT] = 0.0
+    attacker_sees_ball(state, see, attacker_cone_direction(state), 0.5 * SYNCH_CONE[width])
     state[AWM_VIEW] = attacker_view_width(state)
 
 
