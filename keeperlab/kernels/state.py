@@ -9,6 +9,8 @@ Players are blocks of ``PLAYER_FIELDS`` values at offsets ``ATTACKER`` and ``KEE
 of a player is ``state[player + FIELD]``.
 """
 
+import numpy as np
+
 # ball block
 BX, BY, BVX, BVY, BAX, BAY = 0, 1, 2, 3, 4, 5
 
@@ -29,11 +31,16 @@ CATCH_BAN = 12  # cycles left before the goalie may try another catch
 RECOVER_MODE = 13  # 1 while Strategy::get_normal_dash_power's recover mode is on
 PLAYER_FIELDS = 14
 
-ATTACKER = 6
-KEEPER = ATTACKER + PLAYER_FIELDS
+# The two block offsets are numpy integers, not Python ints: numba types a Python int it reads
+# from a global as a literal and compiles every kernel taking a player argument once per
+# player (and each kernel under it), where an int64 constant compiles it once. Indexing
+# reads the same either way.
+_ATTACKER, _KEEPER = 6, 6 + PLAYER_FIELDS
+ATTACKER = np.int64(_ATTACKER)
+KEEPER = np.int64(_KEEPER)
 
 # referee block (HFORef)
-_REF = KEEPER + PLAYER_FIELDS
+_REF = _KEEPER + PLAYER_FIELDS
 CYCLE = _REF + 0  # cycles since the trial started
 UNTOUCHED = _REF + 1  # cycles since anybody was within kickable distance
 TURNOVER = _REF + 2  # cycles a defender was within kickable distance (HFO's counter)
