@@ -87,6 +87,34 @@ def signed_rank_greater(differences):
     return observed / 2.0, float(min(1.0, ways[observed:].sum())), int(d.size)
 
 
+def rank_sum_greater(x, y):
+    """(U, exact one-sided p-value P(U >= observed)) of the Mann-Whitney test of H1: ``x``
+    tends to exceed ``y``, for two independent samples. U is the number of pairs with x > y
+    plus half the ties (``scipy.stats.mannwhitneyu``'s U1); the p-value is over all
+    C(n_x + n_y, n_x) ways to split the pooled values, tied values given their mid-ranks,
+    counted by dynamic programming over the (doubled, hence integer) ranks: it equals
+    ``mannwhitneyu`` with ``method=PermutationMethod(n_resamples=inf)``."""
+    x = _counts(x, "x")
+    y = _counts(y, "y")
+    doubled = np.rint(2 * stats.rankdata(np.concatenate([x, y]))).astype(np.int64)
+    observed = int(doubled[: x.size].sum())
+    u = observed / 2.0 - x.size * (x.size + 1) / 2.0
+    # count the subsets of the smaller sample's size; y's rank sum is the total less x's
+    k = min(x.size, y.size)
+    total = int(doubled.sum())
+    # ways[j, s]: subsets of j of the values added so far whose doubled ranks sum to s
+    ways = np.zeros((k + 1, total + 1))
+    ways[0, 0] = 1.0
+    reach = 0
+    for i, r in enumerate(doubled):
+        top = min(i + 1, k)
+        reach += r
+        ways[1:top + 1, r:reach + 1] += ways[:top, :reach + 1 - r].copy()
+    counts = ways[k]
+    tail = counts[observed:] if k == x.size else counts[: total - observed + 1]
+    return u, float(min(1.0, tail.sum() / counts.sum()))
+
+
 def wilcoxon_greater(x, y, seed=0):
     """One-sided Wilcoxon signed-rank test of H1: x tends to exceed y (zeros dropped), with
     the mean difference, its bootstrap (BCa, seeded) 95 % interval and the rank-biserial

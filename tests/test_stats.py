@@ -9,7 +9,7 @@ from keeperlab import stats as S
 
 def test_signed_rank_matches_scipy_exhaustive_permutation():
     rng = np.random.default_rng(0)
-    for n in (5, 9, 13, 16):
+    for n in (5, 9, 12):  # scipy enumerates the 2^n flips one by one: 2^16 takes half a minute
         x = rng.integers(3, 12, n)
         y = rng.integers(2, 11, n)
         ref = st.wilcoxon(x, y, alternative="greater", zero_method="wilcox",
@@ -18,6 +18,31 @@ def test_signed_rank_matches_scipy_exhaustive_permutation():
         assert statistic == pytest.approx(ref.statistic)
         assert p == pytest.approx(ref.pvalue)
         assert n_nonzero == np.count_nonzero(x - y)
+
+
+def test_rank_sum_matches_scipy_exhaustive_permutation():
+    rng = np.random.default_rng(1)
+    for nx, ny in ((5, 7), (8, 3), (2, 9), (7, 7)):
+        x = rng.integers(0, 6, nx).astype(float)  # few values: many ties
+        y = rng.integers(0, 5, ny).astype(float)
+        ref = st.mannwhitneyu(x, y, alternative="greater",
+                              method=st.PermutationMethod(n_resamples=np.inf))
+        u, p = S.rank_sum_greater(x, y)
+        assert u == ref.statistic
+        assert p == pytest.approx(ref.pvalue, rel=1e-12)
+
+
+def test_rank_sum_by_hand_and_against_scipy_exact():
+    # x = (3,), y = (1, 2): x's rank 3 is the largest of the 3 splits
+    assert S.rank_sum_greater([3.0], [1.0, 2.0]) == (2.0, pytest.approx(1 / 3))
+    # a tie (1 against 1, 0): mid-rank 2.5 for x; splits give x ranks 1, 2.5, 2.5
+    assert S.rank_sum_greater([1.0], [1.0, 0.0]) == (1.5, pytest.approx(2 / 3))
+    x = np.array([2.1, 3.3, 0.4, 5.6, 4.2, 1.9, 6.1, 3.8, 2.7])
+    y = np.array([1.2, 0.8, 2.5, 1.7, 3.1, 0.3, 2.2, 1.1])
+    ref = st.mannwhitneyu(x, y, alternative="greater", method="exact")
+    assert S.rank_sum_greater(x, y) == (ref.statistic, pytest.approx(ref.pvalue, rel=1e-12))
+    assert S.rank_sum_greater(y, x)[1] == pytest.approx(
+        st.mannwhitneyu(y, x, alternative="greater", method="exact").pvalue, rel=1e-12)
 
 
 def test_signed_rank_by_hand():

@@ -6,8 +6,9 @@ keeperlab's studies. Blocks of 50 trials (one HFO launch each) are the paper's e
 two keepers are compared as two independent samples:
 
 - :func:`compare_blocks`: the paper's design, successes per block of two keepers, one-sided
-  Mann-Whitney U test (the unpaired counterpart of the paper's signed-rank test), p-value by
-  permutation (``PERMUTATIONS`` resamples, seeded);
+  Mann-Whitney U test (the unpaired counterpart of the paper's signed-rank test), its exact
+  permutation p-value (:func:`keeperlab.stats.rank_sum_greater`), with a seeded bootstrap
+  interval of the difference;
 - :func:`compare_trials`: every trial, one-sided Fisher exact test on the 2 x 2 table of saves
   and goals, with Newcombe's 95 % interval of the difference in success rates (the highest
   power the data allows).
@@ -19,10 +20,11 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy import stats
 
+from ..stats import rank_sum_greater
 from ..validation import wilson
 from .series import sarsa_folders
 
-PERMUTATIONS = 100_000
+BOOTSTRAP_RESAMPLES = 10_000
 
 
 def block_successes(trials, keeper, series=None, blocks=None):
@@ -64,19 +66,22 @@ class BlockComparison:
 
 
 def compare_blocks(better_blocks, worse_blocks, better, worse, seed=0):
-    """One-sided Mann-Whitney U test of successes per block, p by permutation."""
+    """One-sided Mann-Whitney U test of successes per block (exact permutation p-value), and
+    the percentile bootstrap (``BOOTSTRAP_RESAMPLES`` resamples of each sample, seeded) 95 %
+    interval of the difference in mean successes."""
     x = np.asarray(better_blocks, dtype=float)
     y = np.asarray(worse_blocks, dtype=float)
+    u, p_value = rank_sum_greater(x, y)
     rng = np.random.default_rng(seed)
-    test = stats.mannwhitneyu(x, y, alternative="greater",
-                              method=stats.PermutationMethod(n_resamples=PERMUTATIONS, rng=rng))
-    boot = [rng.choice(x, x.size).mean() - rng.choice(y, y.size).mean() for _ in range(10_000)]
+    boot = (x[rng.integers(0, x.size, (BOOTSTRAP_RESAMPLES, x.size))].mean(axis=1)
+            - y[rng.integers(0, y.size, (BOOTSTRAP_RESAMPLES, y.size))].mean(axis=1))
     low, high = np.quantile(boot, [0.025, 0.975])
     return BlockComparison(better, worse, int(x.size), int(y.size), float(x.mean()),
                            float(y.mean()), float(x.mean() - y.mean()), float(low), float(high),
-                           float(test.statistic), float(test.pvalue),
-                           f"one-sided Mann-Whitney U, permutation p ({PERMUTATIONS:,} "
-                           "resamples); bootstrap 95 % interval of the difference")
+                           u, p_value,
+                           "one-sided Mann-Whitney U, exact permutation p (every split of the "
+                           "blocks, mid-ranks for ties); bootstrap 95 % interval of the "
+                           "difference")
 
 
 @dataclass(frozen=True)
