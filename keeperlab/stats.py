@@ -7,7 +7,9 @@ switches to the normal approximation, and its exact method assumes no ties. Here
 is always the **exact permutation p-value**: the distribution of W+ over all 2^n sign flips of
 the n non-zero differences, with tied differences given their mid-ranks, computed by dynamic
 programming over the (doubled, hence integer) ranks. It equals ``scipy.stats.wilcoxon`` with
-``method=PermutationMethod(n_resamples=inf)``, at a cost linear in n^3 instead of 2^n.
+``method=PermutationMethod(n_resamples=inf)``, at a cost linear in n^3 instead of 2^n. The
+two-sample counterpart for the real server's unpaired blocks, the one-sided Mann-Whitney test
+(:func:`rank_sum_greater`), is exact the same way.
 """
 
 from dataclasses import asdict, dataclass
@@ -18,6 +20,7 @@ from scipy import stats
 from .checks import check_int
 
 BOOTSTRAP_RESAMPLES = 10_000
+RANK_SUM_MAX_CELLS = 50_000_000  # rank_sum_greater's table, 400 MB: two samples of 230 values
 EXACT_METHOD = "exact permutation (all 2^n sign flips, mid-ranks for ties, zeros dropped)"
 
 
@@ -102,6 +105,10 @@ def rank_sum_greater(x, y):
     # count the subsets of the smaller sample's size; y's rank sum is the total less x's
     k = min(x.size, y.size)
     total = int(doubled.sum())
+    if (k + 1) * (total + 1) > RANK_SUM_MAX_CELLS:
+        raise ValueError(f"x and y hold {x.size} and {y.size} values: the exact distribution "
+                         f"needs a table of {(k + 1) * (total + 1):,} cells, more than "
+                         f"{RANK_SUM_MAX_CELLS:,} (two samples of 230 values each)")
     # ways[j, s]: subsets of j of the values added so far whose doubled ranks sum to s
     ways = np.zeros((k + 1, total + 1))
     ways[0, 0] = 1.0

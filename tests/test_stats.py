@@ -45,6 +45,13 @@ def test_rank_sum_by_hand_and_against_scipy_exact():
         st.mannwhitneyu(y, x, alternative="greater", method="exact").pvalue, rel=1e-12)
 
 
+def test_rank_sum_refuses_samples_too_large_for_the_exact_table():
+    with pytest.raises(ValueError, match="x and y hold 300 and 300 values"):
+        S.rank_sum_greater(np.arange(300.0), np.arange(300.0))
+    with pytest.raises(ValueError, match="x must be a non-empty"):
+        S.rank_sum_greater([], [1.0])
+
+
 def test_signed_rank_by_hand():
     # differences 1, 2, 3 all positive: W+ = 6 is the largest of 2^3 = 8 sign patterns
     assert S.signed_rank_greater([1, 2, 3]) == (6.0, 1 / 8, 3)
