@@ -20,11 +20,9 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy import stats
 
-from ..stats import rank_sum_greater
+from ..stats import BOOTSTRAP_RESAMPLES, rank_sum_greater
 from ..validation import wilson
 from .series import sarsa_folders
-
-BOOTSTRAP_RESAMPLES = 10_000
 
 
 def block_successes(trials, keeper, series=None, blocks=None):
