@@ -52,6 +52,17 @@ from keeperlab.kernels.world_model import (
     update_attacker_belief,
     update_beliefs,
 )
+
+try:  # librcsc's kickable-opponent effect, part of the perception row since it exists
+    from keeperlab.kernels.world_model import attacker_opponent_control, keeper_opponent_control
+except ImportError:  # a baseline from before it
+    @numba.njit
+    def keeper_opponent_control(state):
+        pass
+
+    @numba.njit
+    def attacker_opponent_control(state, librcsc):
+        pass
 from keeperlab.simulator import KEEPERS, generators
 from keeperlab.tilecoding import TileCoder
 
@@ -113,6 +124,8 @@ def _perceived(states, rules, behaviours, rng):
         update_recover_mode(t, KEEPER)
         update_beliefs(t, t[CYCLE], behaviours[i] == kt.BEHAVIOUR_AGENT2D, rng)
         update_attacker_belief(t, t[CYCLE])
+        keeper_opponent_control(t)
+        attacker_opponent_control(t, False)
         attacker_believed_state(t, att[i])
         believed_state(t, kee[i])
         if t[AWM_LOST] > 0.0:
@@ -163,6 +176,8 @@ def _run(code, states, true, att, kee, flags, commands, behaviours, rules, rng, 
             update_recover_mode(s, KEEPER)
             update_beliefs(s, s[CYCLE], behaviours[i] == kt.BEHAVIOUR_AGENT2D, rng)
             update_attacker_belief(s, s[CYCLE])
+            keeper_opponent_control(s)
+            attacker_opponent_control(s, False)
             attacker_believed_state(s, seen)
             believed_state(s, seen)
             sink += seen[0]

@@ -46,6 +46,10 @@ class TrialRules:
             terminal status (LARG/HFO src/HFO.cpp:147-153), the first of which falls before
             the server's reset. 2, as measured on the real server's logs (the agent's first
             action is received two cycles after a trial starts).
+        opponent_control: with the "world" or "librcsc" perception, librcsc's kickable-opponent
+            effect (True, as the real agents have it): a player that believes the other can
+            kick the ball, and cannot itself, believes the ball stands still and predicts it
+            so until it sees its velocity again (rcsc/player/world_model.cpp:1724-1733).
     """
 
     ball_x_min: float = 0.0
@@ -59,6 +63,7 @@ class TrialRules:
     carry_body_angle: bool = True
     perception: str = "world"
     agent_start_noops: int = 2
+    opponent_control: bool = True
 
     def __post_init__(self):
         for name in ("ball_x_min", "ball_x_max", "ball_y_min", "ball_y_max"):
@@ -81,7 +86,7 @@ class TrialRules:
         if self.perception not in PERCEPTIONS:
             raise ValueError(f"perception must be one of {sorted(PERCEPTIONS)}, "
                              f"got {self.perception!r}")
-        for name in ("noise", "carry_body_angle"):
+        for name in ("noise", "carry_body_angle", "opponent_control"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
 
@@ -99,6 +104,7 @@ class TrialRules:
         values[rp.CARRY_BODY_ANGLE] = 1.0 if self.carry_body_angle else 0.0
         values[rp.PERCEPTION] = PERCEPTIONS[self.perception]
         values[rp.AGENT_NOOPS] = self.agent_start_noops
+        values[rp.OPPONENT_CONTROL] = 1.0 if self.opponent_control else 0.0
         return values
 
     def to_dict(self):

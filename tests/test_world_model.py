@@ -141,3 +141,70 @@ def test_the_keeper_forgets_a_ghost_and_finds_the_ball():
             break
     assert lost is not None and found is not None
     assert math.hypot(state[S.WM_BX] - 8.0, state[S.WM_BY] + 10.0) < 3.0
+
+
+def _dribbling(keeper=(45.0, 0.0, 180.0), attacker=(38.0, 0.0), ball=(38.6, 0.0)):
+    state = make_state(ball=ball, ball_vel=(0.5, 0.0), attacker=(*attacker, 0.0),
+                       keeper=keeper)
+    W.reset_beliefs(state, True)
+    return state
+
+
+def test_a_kickable_attacker_stops_the_keepers_believed_ball():
+    # librcsc's setOpponentControlEffect: the ball at the attacker's feet is believed at rest
+    state = _dribbling()
+    W.update_beliefs(state, 0, False, np.random.default_rng(0))
+    assert state[S.WM_BVX] != 0.0  # seen with its velocity
+    W.keeper_opponent_control(state)
+    assert state[S.WM_BVX] == 0.0 and state[S.WM_BVY] == 0.0
+    # and the zero is what it predicts with: unseen, the believed ball stays where it was
+    state[S.WM_LOOKING] = 0.0
+    x = state[S.WM_BX]
+    state[S.BX] += 3.0  # kicked away, out of the cone
+    W.update_beliefs(state, 1, False, np.random.default_rng(0))
+    assert state[S.WM_BX] == x
+
+
+def test_the_kickable_test_has_librcscs_margins():
+    # 2 % of each distance from the keeper, at most 0.25 m each, beyond the kickable area
+    far = _dribbling(keeper=(52.0, 0.0, 180.0), ball=(38.0 + 1.085 + 0.4, 0.0))
+    W.update_beliefs(far, 0, False, np.random.default_rng(0))
+    ball_d = math.hypot(far[S.WM_BX] - 52.0, far[S.WM_BY])
+    att_d = math.hypot(far[S.WM_AX] - 52.0, far[S.WM_AY])
+    gap = math.hypot(far[S.WM_AX] - far[S.WM_BX], far[S.WM_AY] - far[S.WM_BY])
+    margin = min(0.25, 0.02 * ball_d) + min(0.25, 0.02 * att_d)
+    W.keeper_opponent_control(far)
+    assert (far[S.WM_BVX] == 0.0) == (gap < 1.085 + margin)
+    assert W.believes_opponent_kickable(0.0, 0.0, 10.0, 0.0, 0.0, 11.3, 0.0, 0.0, False)
+    assert not W.believes_opponent_kickable(0.0, 0.0, 10.0, 0.0, 0.0, 11.6, 0.0, 0.0, False)
+
+
+def test_no_effect_for_a_stale_or_tackling_opponent_or_when_the_keeper_can_kick():
+    assert not W.believes_opponent_kickable(0.0, 0.0, 10.0, 0.0, 3.0, 10.5, 0.0, 1.0, False)
+    assert W.believes_opponent_kickable(0.0, 0.0, 10.0, 0.0, 2.0, 10.5, 0.0, 1.0, False)
+    assert not W.believes_opponent_kickable(0.0, 0.0, 10.0, 0.0, 0.0, 10.5, 0.0, 0.0, True)
+    state = _dribbling(keeper=(39.4, 0.5, 180.0))  # the keeper too can kick it
+    W.update_beliefs(state, 0, False, np.random.default_rng(0))
+    vx = state[S.WM_BVX]
+    W.keeper_opponent_control(state)
+    assert state[S.WM_BVX] == vx
+
+
+def test_the_attacker_believes_the_ball_stopped_by_a_kickable_keeper():
+    state = make_state(ball=(45.0, 0.0), ball_vel=(0.5, 0.0), attacker=(42.0, 0.0, 0.0),
+                       keeper=(45.9, 0.0, 180.0))
+    W.reset_attacker_belief(state, True)
+    W.update_attacker_belief(state, 0)
+    assert state[S.AWM_BVX] != 0.0
+    W.attacker_opponent_control(state, False)
+    assert state[S.AWM_BVX] == 0.0 and state[S.AWM_BVY] == 0.0
+
+
+def test_the_effect_is_a_rule():
+    from keeperlab.rules import TrialRules
+    from keeperlab.simulator import simulate
+
+    on = simulate("intercept", 20, 3)
+    off = simulate("intercept", 20, 3, TrialRules(opponent_control=False))
+    assert TrialRules().opponent_control
+    assert (on.cycles != off.cycles).any()

@@ -11,6 +11,7 @@ NOISE = 7  # 1.0 rcssserver noise, 0.0 HFO --deterministic
 CARRY_BODY_ANGLE = 8  # 1.0: players keep their body angle across trials, as place() does
 PERCEPTION = 9  # what the agents decide on: PERCEPTION_FULL, _QUANTISED, _WORLD or _LIBRCSC
 AGENT_NOOPS = 10  # cycles at a trial's start in which an HFO agent keeper sends no command
-PARAMS_SIZE = 11
+OPPONENT_CONTROL = 11  # 1.0: a believed kickable opponent stops the believed ball (librcsc)
+PARAMS_SIZE = 12
 
 PERCEPTION_FULL, PERCEPTION_QUANTISED, PERCEPTION_WORLD, PERCEPTION_LIBRCSC = 0, 1, 2, 3

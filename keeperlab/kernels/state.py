@@ -76,9 +76,11 @@ WM_LOOKING = _WM + 9  # 1 when the neck points at the ball this cycle
 WM_VIEW = _WM + 10  # view width code (NARROW, NORMAL, WIDE)
 WM_MISSES = _WM + 11  # sees in which the believed ball should have been seen and was not
 WM_LOST = _WM + 12  # 1 once that happened twice: the ball is searched for
+WM_BALL_COUNT = _WM + 13  # cycles since the keeper saw the ball (librcsc's posCount)
+WM_ATT_COUNT = _WM + 14  # cycles since it saw the attacker
 
 # the attacker's belief of the ball (keeperlab.kernels.world_model)
-_AWM = _WM + 13
+_AWM = _WM + 15
 AWM_BX = _AWM + 0  # m
 AWM_BY = _AWM + 1
 AWM_BVX = _AWM + 2  # m/cycle

@@ -44,8 +44,10 @@ from .state import (
 )
 from .world_model import (
     attacker_believed_state,
+    attacker_opponent_control,
     attacker_view_width,
     believed_state,
+    keeper_opponent_control,
     update_attacker_belief,
     update_beliefs,
 )
@@ -146,6 +148,9 @@ def step_cycle(state, rules, behaviour, world_rng, commands, decisions):
             update_attacker_view(state)
         else:
             update_attacker_belief(state, state[CYCLE])
+        if rules[rp.OPPONENT_CONTROL] > 0.0:
+            keeper_opponent_control(state)
+            attacker_opponent_control(state, mode == rp.PERCEPTION_LIBRCSC)
     path = decide(state, rules, behaviour, commands)
     if path >= 0:
         decisions[path] += 1

@@ -50,10 +50,21 @@ frame, metres.
 
 import math
 
+from ..constants import KICKABLE_AREA
 from .geometry import direction_deg, normalize_deg
+from .intercept import (
+    KICKABLE_BUFFER_SEEN,
+    KICKABLE_BUFFER_UNSEEN,
+    KICKABLE_ERROR_MAX,
+    KICKABLE_ERROR_RATE,
+)
 from .jit import kernel
 from .perception import QUANTIZE_STEP, quantise, seen_position
 from .state import (
+    AK_KNOWN,
+    AK_POS_COUNT,
+    AK_X,
+    AK_Y,
     ATTACKER,
     AV_BALL_COUNT,
     AWM_BVX,
@@ -69,15 +80,18 @@ from .state import (
     BX,
     BY,
     COUNT_CAP,
+    FROZEN,
     KEEPER,
     PVX,
     PVY,
     PX,
     PY,
+    WM_ATT_COUNT,
     WM_AVX,
     WM_AVY,
     WM_AX,
     WM_AY,
+    WM_BALL_COUNT,
     WM_BALL_SEEN,
     WM_BVX,
     WM_BVY,
@@ -127,6 +141,8 @@ def reset_beliefs(state, fresh):
         state[WM_VIEW] = NARROW
         state[WM_MISSES] = 0.0
         state[WM_LOST] = 0.0
+        state[WM_BALL_COUNT] = 0.0
+        state[WM_ATT_COUNT] = 0.0
 
 
 @kernel
@@ -241,13 +257,16 @@ def update_beliefs(state, cycle, synch, world_rng):
         else:
             vx, vy = state[WM_AVX], state[WM_AVY]
         state[WM_AX], state[WM_AY], state[WM_AVX], state[WM_AVY] = ax, ay, vx, vy
+        state[WM_ATT_COUNT] = 0.0
     else:
         state[WM_AX] += state[WM_AVX]
         state[WM_AY] += state[WM_AVY]
+        state[WM_ATT_COUNT] = min(COUNT_CAP, state[WM_ATT_COUNT] + 1.0)
     # the neck for the next cycle, and the view the decision asks for
     scans = (not synch) or abs(state[WM_BY]) > GOALIE_SCAN_Y
     state[WM_LOOKING] = 0.0 if (seen_ball and scans) else 1.0
     state[WM_BALL_SEEN] = 1.0 if seen_ball else 0.0
+    state[WM_BALL_COUNT] = 0.0 if seen_ball else min(COUNT_CAP, state[WM_BALL_COUNT] + 1.0)
     state[WM_VIEW] = WIDE if state[WM_LOST] > 0.0 else view_width(state)
 
 
@@ -373,3 +392,73 @@ def attacker_believed_state(state, out):
     out[:] = state
     out[BX], out[BY] = state[AWM_BX], state[AWM_BY]
     out[BVX], out[BVY] = state[AWM_BVX], state[AWM_BVY]
+
+
+# --- librcsc's kickable-opponent effect -----------------------------------------------------
+
+
+@kernel
+def believes_opponent_kickable(sx, sy, ox, oy, opponent_count, bx, by, ball_count, tackling):
+    """librcsc ``check_player_kickable`` for a player at (sx, sy) whose world model holds one
+    opponent at (ox, oy) and the ball at (bx, by), with their position counts: the opponent
+    kicks the ball, in that belief, when it is within its kickable area plus 2 % of each
+    object's distance from the player (at most 0.25 m each); a tackling opponent or one seen
+    more than a cycle before the ball is passed over (world_model.cpp:116-148, :3567-3572)."""
+    if tackling or opponent_count > ball_count + 1.0:
+        return False
+    margin = min(KICKABLE_ERROR_MAX, KICKABLE_ERROR_RATE * math.hypot(bx - sx, by - sy)) + \
+        min(KICKABLE_ERROR_MAX, KICKABLE_ERROR_RATE * math.hypot(ox - sx, oy - sy))
+    return math.hypot(ox - bx, oy - by) < KICKABLE_AREA + margin
+
+
+@kernel
+def believes_self_kickable(sx, sy, bx, by, ball_count):
+    """librcsc ``SelfObject::isKickable`` from the believed ball: within the kickable area
+    less 0.055 m for a ball seen this cycle, 0.155 m otherwise (self_object.cpp:992-1001)."""
+    buffer = KICKABLE_BUFFER_SEEN if ball_count <= 0.0 else KICKABLE_BUFFER_UNSEEN
+    return math.hypot(bx - sx, by - sy) <= KICKABLE_AREA - buffer
+
+
+@kernel
+def keeper_opponent_control(state):
+    """The keeper's believed ball stops while it believes the attacker can kick it and cannot
+    itself: ``WorldModel::updateJustBeforeDecision`` sets the ball's velocity to zero then
+    (``BallObject::setOpponentControlEffect``, world_model.cpp:1724-1733, ball_object.cpp:
+    447-458), before the interception table is built, and the zero is what the belief is
+    predicted with until the ball is seen with a velocity again. Nothing while the ball is
+    lost (its position is invalid: ``updatePlayerStateCache`` returns early, :3449-3453)."""
+    if state[WM_LOST] > 0.0:
+        return
+    k = KEEPER
+    sx, sy = state[k + PX], state[k + PY]
+    bx, by, count = state[WM_BX], state[WM_BY], state[WM_BALL_COUNT]
+    if believes_self_kickable(sx, sy, bx, by, count):
+        return
+    if believes_opponent_kickable(sx, sy, state[WM_AX], state[WM_AY], state[WM_ATT_COUNT], bx, by,
+                                  count, state[ATTACKER + FROZEN] > 0.0):
+        state[WM_BVX] = 0.0
+        state[WM_BVY] = 0.0
+
+
+@kernel
+def attacker_opponent_control(state, librcsc):
+    """The same effect in the attacker's world model: its believed ball stops while it believes
+    the keeper can kick it and cannot itself. Its belief of the keeper is the true state
+    (position count 0), or with ``librcsc`` its modelled belief (``AK_*``, while it holds one)."""
+    if state[AWM_LOST] > 0.0:
+        return
+    a = ATTACKER
+    sx, sy = state[a + PX], state[a + PY]
+    bx, by, count = state[AWM_BX], state[AWM_BY], state[AV_BALL_COUNT]
+    if believes_self_kickable(sx, sy, bx, by, count):
+        return
+    if librcsc:
+        if state[AK_KNOWN] <= 0.0:
+            return
+        ox, oy, o_count = state[AK_X], state[AK_Y], state[AK_POS_COUNT]
+    else:
+        ox, oy, o_count = state[KEEPER + PX], state[KEEPER + PY], 0.0
+    if believes_opponent_kickable(sx, sy, ox, oy, o_count, bx, by, count,
+                                  state[KEEPER + FROZEN] > 0.0):
+        state[AWM_BVX] = 0.0
+        state[AWM_BVY] = 0.0
