@@ -7,6 +7,7 @@ import numpy as np
 from builders import make_state
 
 from keeperlab.kernels import state as S
+from keeperlab.kernels import view as V
 from keeperlab.kernels import world_model as W
 
 K = S.KEEPER
@@ -26,12 +27,19 @@ def stepped(state, cycles, synch=False, rng=None):
     return seen
 
 
+def _sees(width, synch, cycles):
+    state = make_state()
+    W.reset_beliefs(state, True)
+    state[S.WM_VIEW] = width
+    return [W.next_see(state, synch) for _ in range(cycles)]
+
+
 def test_see_timing_of_the_agent_and_the_npc():
-    agent = [W.sees_this_cycle(t, W.NORMAL, False) for t in range(1, 7)]
-    assert agent == [False, True, True, False, True, True]  # every 150 ms
-    assert all(W.sees_this_cycle(t, W.NARROW, False) for t in range(1, 7))  # every 75 ms
-    assert [W.sees_this_cycle(t, W.WIDE, True) for t in range(6)] == [True, False, False,
-                                                                       True, False, False]
+    # a fresh run's first see 50 ms into the first cycle, then one period after the last
+    assert _sees(W.NORMAL, False, 6) == [True, False, True, True, False, True]  # 150 ms
+    assert all(_sees(W.NARROW, False, 6))  # every 75 ms
+    assert _sees(W.WIDE, True, 6) == [True, False, False, True, False, False]  # 3 cycles
+    assert _sees(W.NORMAL, True, 4) == [True, False, True, False]
 
 
 def test_the_agents_neck_scans_every_other_cycle_beyond_3_m():
@@ -132,8 +140,11 @@ def test_the_keeper_forgets_a_ghost_and_finds_the_ball():
     W.reset_beliefs(state, False)  # a later trial's reset keeps the belief
     assert (state[S.WM_BX], state[S.WM_BY]) == (53.0, 1.0)
     lost = found = None
+    seen = np.empty_like(state)
     for t in range(20):
         W.update_beliefs(state, t, False, np.random.default_rng(0))
+        W.believed_state(state, seen)
+        V.choose_view(state, seen, np.zeros(3), False)  # a lost ball: WIDE, as soon as it may
         if state[S.WM_LOST] > 0.0 and lost is None:
             lost = t
         if lost is not None and state[S.WM_LOST] == 0.0:

@@ -78,9 +78,12 @@ WM_MISSES = _WM + 11  # sees in which the believed ball should have been seen an
 WM_LOST = _WM + 12  # 1 once that happened twice: the ball is searched for
 WM_BALL_COUNT = _WM + 13  # cycles since the keeper saw the ball (librcsc's posCount)
 WM_ATT_COUNT = _WM + 14  # cycles since it saw the attacker
+WM_NEXT_SEE = _WM + 15  # ms from the start of the previous cycle to the next see message
+WM_SEE_MS = _WM + 16  # ms into its cycle at which the last see arrived (its see timing)
+WM_SAW = _WM + 17  # 1 when a see arrived this cycle (the view may change only then)
 
 # the attacker's belief of the ball (keeperlab.kernels.world_model)
-_AWM = _WM + 15
+_AWM = _WM + 18
 AWM_BX = _AWM + 0  # m
 AWM_BY = _AWM + 1
 AWM_BVX = _AWM + 2  # m/cycle

@@ -42,6 +42,7 @@ from .state import (
     PY,
     STATE_SIZE,
 )
+from .view import choose_view
 from .world_model import (
     attacker_believed_state,
     attacker_opponent_control,
@@ -117,6 +118,9 @@ def decide(state, rules, behaviour, commands):
             look(state, decision, next_body_after(state, commands[0]),
                  attacker_view_width(state))
         believed_state(state, seen)
+        path = keeper_command(seen, rules, behaviour, commands[1])
+        choose_view(state, seen, commands[1], behaviour == BEHAVIOUR_AGENT2D)
+        return path
     return keeper_command(seen, rules, behaviour, commands[1])
 
 

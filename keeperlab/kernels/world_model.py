@@ -6,13 +6,13 @@ see messages, at the server's timing, within a view cone its neck points, with q
 distances and directions, and in between it predicts. keeperlab models that for the keeper,
 the side whose decisions the studies compare:
 
-- **When it sees.** The view width is View_Tactical's choice from the believed ball distance
-  (WIDE beyond 40 m, NORMAL beyond 20 m, WIDE beyond 10 m with the ball more than 120 deg off
-  the body, else NARROW; rcsc/action/view_tactical.cpp). The Agent2D goalie is an NPC with
-  ``synch_see`` (HFO bin/teams/base/config/player.conf): a see every 1 / 2 / 3 cycles for
-  NARROW / NORMAL / WIDE. The keeper behind HFO's agent interface is not (HFO src/HFO.cpp
-  never loads player.conf): its sees come every 75 / 150 / 300 ms (rcssserver
-  player.cpp:1579-1655), and a cycle (100 ms) has one when a see time falls into it.
+- **When it sees.** The Agent2D goalie is an NPC with ``synch_see`` (HFO
+  bin/teams/base/config/player.conf): a see 1 / 2 / 3 cycles after the last for NARROW /
+  NORMAL / WIDE. The keeper behind HFO's agent interface is not (HFO src/HFO.cpp never loads
+  player.conf): a see 75 / 150 / 300 ms after the last (rcssserver player.cpp:1579-1655),
+  which librcsc keeps synchronised with the cycle, arriving 0, 22.5 or 50 ms into one
+  (:mod:`.view`). The view width, chosen by View_Tactical after each decision, may change
+  only in a cycle with a see (:mod:`.view`).
 - **Where it looks.** The neck turns at most 90 deg to either side of the body
   (maxneckang), so the cone covers the ball only while it is within 90 deg + half the cone
   of the body direction. The HFO agent's neck is Neck_TurnToBallOrScan (HFO src/agent.cpp:
@@ -100,6 +100,9 @@ from .state import (
     WM_LOOKING,
     WM_LOST,
     WM_MISSES,
+    WM_NEXT_SEE,
+    WM_SAW,
+    WM_SEE_MS,
     WM_VIEW,
 )
 
@@ -107,8 +110,12 @@ NARROW, NORMAL, WIDE = 0, 1, 2
 SYNCH_CONE = (60.0, 120.0, 180.0)  # deg, synch_see (player.cpp:2150-2177)
 SYNCH_INTERVAL = (1, 2, 3)  # cycles
 AGENT_CONE = (45.0, 90.0, 180.0)  # deg, standard timer (player.cpp:1579-1655)
-AGENT_PERIOD = (75.0, 150.0, 300.0)  # ms
+AGENT_PERIOD = (75.0, 150.0, 300.0)  # ms between sees, standard timer (player.cpp:1579-1655)
+SYNCH_PERIOD = (100.0, 200.0, 300.0)  # ms, synch_see
 CYCLE_MS = 100.0
+# a fresh run's first see: librcsc's see synchronisation leaves the agent NARROW with its sees
+# 50 ms into the cycle (adjustSeeSynchSynchMode, player_agent.cpp:2910-2935)
+FIRST_SEE_MS = 50.0
 VISIBLE_DISTANCE = 3.0  # m, visible_distance
 VELOCITY_NEAR = 20.0  # m: a seen ball always comes with its velocity within this
 VELOCITY_FAR = 40.0  # m: and never beyond this
@@ -143,31 +150,30 @@ def reset_beliefs(state, fresh):
         state[WM_LOST] = 0.0
         state[WM_BALL_COUNT] = 0.0
         state[WM_ATT_COUNT] = 0.0
+        state[WM_NEXT_SEE] = CYCLE_MS + FIRST_SEE_MS
+        state[WM_SEE_MS] = FIRST_SEE_MS
+        state[WM_SAW] = 0.0
 
 
 @kernel
-def view_width(state):
-    """View_Tactical's width from the believed ball."""
-    k = KEEPER
-    d = math.hypot(state[WM_BX] - state[k + PX], state[WM_BY] - state[k + PY])
-    if d > WIDE_DISTANCE:
-        return WIDE
-    if d > NORMAL_DISTANCE:
-        return NORMAL
-    angle = abs(normalize_deg(direction_deg(state[WM_BX] - state[k + PX],
-                                            state[WM_BY] - state[k + PY]) - state[k + BODY]))
-    if d > WIDE_BEHIND_DISTANCE and angle > WIDE_BEHIND_ANGLE:
-        return WIDE
-    return NARROW
+def see_period(width, synch):
+    """Milliseconds from one see to the next in view ``width``: 100 / 200 / 300 for a
+    ``synch_see`` player (the NPC goalie), 75 / 150 / 300 for HFO's agent."""
+    return SYNCH_PERIOD[width] if synch else AGENT_PERIOD[width]
 
 
 @kernel
-def sees_this_cycle(cycle, width, synch):
-    """Whether a see message arrives for the decision of ``cycle``."""
-    if synch:
-        return cycle % SYNCH_INTERVAL[width] == 0
-    period = AGENT_PERIOD[width]
-    return math.floor(cycle * CYCLE_MS / period) > math.floor((cycle - 1) * CYCLE_MS / period)
+def next_see(state, synch):
+    """Advance the keeper's see clock by a cycle: whether a see arrives this cycle, and if so
+    its time is the see timing (``WM_SEE_MS``) and the next see is scheduled one period of the
+    present width later (the view chosen after the decision may reschedule it)."""
+    state[WM_NEXT_SEE] -= CYCLE_MS
+    see = state[WM_NEXT_SEE] < CYCLE_MS
+    if see:
+        state[WM_SEE_MS] = state[WM_NEXT_SEE]
+        state[WM_NEXT_SEE] += see_period(int(state[WM_VIEW]), synch)
+    state[WM_SAW] = 1.0 if see else 0.0
+    return see
 
 
 @kernel
@@ -193,7 +199,7 @@ def update_beliefs(state, cycle, synch, world_rng):
     k = KEEPER
     kx, ky = state[k + PX], state[k + PY]
     width = int(state[WM_VIEW])
-    see = sees_this_cycle(cycle, width, synch)
+    see = next_see(state, synch)
     cone = SYNCH_CONE[width] if synch else AGENT_CONE[width]
     ball_d = math.hypot(state[BX] - kx, state[BY] - ky)
     ball_dir = direction_deg(state[BX] - kx, state[BY] - ky)
@@ -267,7 +273,6 @@ def update_beliefs(state, cycle, synch, world_rng):
     state[WM_LOOKING] = 0.0 if (seen_ball and scans) else 1.0
     state[WM_BALL_SEEN] = 1.0 if seen_ball else 0.0
     state[WM_BALL_COUNT] = 0.0 if seen_ball else min(COUNT_CAP, state[WM_BALL_COUNT] + 1.0)
-    state[WM_VIEW] = WIDE if state[WM_LOST] > 0.0 else view_width(state)
 
 
 @kernel
