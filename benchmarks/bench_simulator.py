@@ -48,6 +48,7 @@ FIDELITY = {
     "full state": {"perception": "full"},
     "quantised vision": {"perception": "quantised"},
     "the attacker's view and belief of the keeper": {"perception": "librcsc"},
+    "world model without the kickable-opponent effect": {"opponent_control": False},
     "keeper world model (default)": {},
 }
 

@@ -63,6 +63,17 @@ except ImportError:  # a baseline from before it
     @numba.njit
     def attacker_opponent_control(state, librcsc):
         pass
+try:  # the keeper's View_Tactical after its decision, since it exists
+    from keeperlab.kernels.state import WM_SAW, WM_SEE_MS
+    from keeperlab.kernels.view import tactical_view
+    HAS_VIEW = True
+except ImportError:  # a baseline from before it
+    WM_SAW = WM_SEE_MS = 0
+    HAS_VIEW = False
+
+    @numba.njit
+    def tactical_view(seen, command, synch, see_ms):
+        return 0
 from keeperlab.simulator import KEEPERS, generators
 from keeperlab.tilecoding import TileCoder
 
@@ -72,7 +83,7 @@ KICKABLE = 1.085
 # component codes
 (STEP, PERCEPTION, ATTACKER_ALL, SHOOT, SHOOT_SEARCH, CHAIN, SHORT_DRIBBLES, SELF_PASSES,
  HOLD, ATT_SELF_REACH, ATT_OPP_REACH, ATT_INTERCEPT, KEEPER_ALL, KEEPER_SELF_REACH,
- KEEPER_OPP_REACH, PHYSICS, REFEREE, SARSA_FEATURES) = range(18)
+ KEEPER_OPP_REACH, KEEPER_VIEW, PHYSICS, REFEREE, SARSA_FEATURES) = range(19)
 ROWS = (
     (STEP, 0, "whole cycle (step_cycle)"),
     (PERCEPTION, 0, "perception: both world models"),
@@ -89,6 +100,7 @@ ROWS = (
     (KEEPER_ALL, 0, "keeper decision"),
     (KEEPER_SELF_REACH, 1, "own reach, SelfInterceptV13"),
     (KEEPER_OPP_REACH, 1, "attacker's reach, PlayerIntercept"),
+    (KEEPER_VIEW, 0, "keeper's view (View_Tactical, in cycles with a see)"),
     (PHYSICS, 0, "physics: commands, movement, collisions, stamina"),
     (REFEREE, 0, "referee (analyse)"),
     (SARSA_FEATURES, 0, "Sarsa's feature coding (observation + tiles)"),
@@ -213,6 +225,9 @@ def _run(code, states, true, att, kee, flags, commands, behaviours, rules, rng, 
         elif code == KEEPER_OPP_REACH and behaviours[i] != kt.BEHAVIOUR_NOOP:
             s[:] = kee[i]
             sink += attacker_reach(s)
+        elif code == KEEPER_VIEW and HAS_VIEW and true[i, WM_SAW] > 0.0:
+            sink += tactical_view(kee[i], commands[i, 1], behaviours[i] == kt.BEHAVIOUR_AGENT2D,
+                                  true[i, WM_SEE_MS])
         elif code == PHYSICS:
             s[:] = true[i]
             apply_command(s, ATTACKER, commands[i, 0], rng, 1.0)

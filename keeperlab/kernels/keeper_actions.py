@@ -32,7 +32,8 @@ from .skills import (
     set_command,
     turn_to_point,
 )
-from .state import ATTACKER, BX, BY, KEEPER, PVX, PVY, PX, PY
+from .state import ATTACKER, BX, BY, FROZEN, KEEPER, PVX, PVY, PX, PY, WM_ATT_COUNT, WM_BALL_COUNT
+from .world_model import believes_opponent_kickable
 
 MOVE, INTERCEPT = 0, 1
 
@@ -65,7 +66,15 @@ def keeper_control_radius(state):
 
 @kernel
 def attacker_can_kick(state):
-    return math.hypot(state[BX] - state[ATTACKER + PX], state[BY] - state[ATTACKER + PY]) <= KICKABLE_AREA
+    """``WorldModel::existKickableOpponent`` on the keeper's belief ``state``: the attacker within
+    its kickable area plus librcsc's distance margins, unless it tackles or was seen more than
+    a cycle before the ball (:func:`.world_model.believes_opponent_kickable`). Every use in
+    the keeper's behaviours (Bhv_BasicTackle, Body_Intercept2009's block, the goalie's
+    flowchart) is this test in the real code."""
+    k, a = KEEPER, ATTACKER
+    return believes_opponent_kickable(state[k + PX], state[k + PY], state[a + PX], state[a + PY],
+                                      state[WM_ATT_COUNT], state[BX], state[BY],
+                                      state[WM_BALL_COUNT], state[a + FROZEN] > 0.0)
 
 
 @kernel
