@@ -483,15 +483,17 @@ def attacker_agreement(trace):
     return out
 
 
-def keeper_agreement(trace, keeper):
+def keeper_agreement(trace, keeper, rules=None):
     """Our keeper in each recorded state against the real keeper's command. ``keeper`` is
     "agent2d" (our flowchart) or an HFO keeper, whose recorded ``keeper_action`` (MOVE or
-    INTERCEPT) says which of our actions to play. Per row: the real and our command kind,
-    for two dashes our power minus the real, for two turns the difference of the moments
-    (deg)."""
+    INTERCEPT) says which of our actions to play. The state is taken as the keeper's belief,
+    with the kickable-opponent effect when ``rules.opponent_control`` (the default rules'
+    setting when None). Per row: the real and our command kind, for two dashes our power
+    minus the real, for two turns the difference of the moments (deg)."""
     from .kernels.keeper_actions import INTERCEPT, MOVE
     from .kernels.replay import keeper_commands
     from .kernels.trial import BEHAVIOUR_AGENT2D
+    from .rules import TrialRules
 
     rows = trace[trace.keeper_command != ""]
     if keeper != "agent2d":
@@ -500,7 +502,8 @@ def keeper_agreement(trace, keeper):
     else:
         behaviours = np.full(len(rows), BEHAVIOUR_AGENT2D)
     rows = rows.reset_index(drop=True)
-    ours = keeper_commands(trace_states(rows), behaviours.astype(np.int64))
+    ours = keeper_commands(trace_states(rows), behaviours.astype(np.int64),
+                           (rules or TrialRules()).opponent_control)
     out = pd.DataFrame({"trial": rows.trial, "t": rows.t, "real": rows.keeper_command,
                         "ours": [KIND_NAMES[int(k)] for k in ours[:, 0]],
                         "action": rows.keeper_action if keeper != "agent2d" else "agent2d"})
@@ -565,7 +568,7 @@ def run(reference=None, trials=1500, seed=0, rules=None, keepers=KEEPERS):
         steps.append(one_step(real_trace).assign(keeper=keeper, system="real"))
         steps.append(one_step(sim_trace).assign(keeper=keeper, system="simulator"))
         attacker.append(attacker_agreement(real_trace).assign(keeper=keeper))
-        keeper_rows.append(keeper_agreement(real_trace, keeper).assign(keeper=keeper))
+        keeper_rows.append(keeper_agreement(real_trace, keeper, rules).assign(keeper=keeper))
     trials_frame = pd.concat(all_trials, ignore_index=True)
     steps = pd.concat(steps, ignore_index=True)
     attacker = pd.concat(attacker, ignore_index=True)
@@ -673,7 +676,9 @@ def report_markdown(result, provenance, blocks, figures="figures"):
         f"![{FIGURES['validation-residuals']}]({figures}/validation-residuals.png)", "",
         "## Decisions", "",
         "keeperlab's agents in each recorded (true) state, against the command the real "
-        "agent sent. The real agents decided on their own world model — quantised, partial "
+        "agent sent; the keeper with the ball at rest where it believes the attacker can "
+        "kick it (librcsc's kickable-opponent effect, as the model's world model holds it). "
+        "The real agents decided on their own world model — quantised, partial "
         "vision, estimates between sightings — not on the true state, and the attacker "
         "carries intentions (queued dribbles) the trace does not show: agreement is bounded "
         "by those, not only by our model.", "",

@@ -219,3 +219,20 @@ def test_the_effect_is_a_rule():
     off = simulate("intercept", 20, 3, TrialRules(opponent_control=False))
     assert TrialRules().opponent_control
     assert (on.cycles != off.cycles).any()
+
+
+def test_the_replayed_keeper_decides_with_the_ball_at_rest_by_a_kickable_attacker():
+    # the validation report replays the real keeper's states as its world model holds them
+    from keeperlab.kernels.keeper_actions import INTERCEPT
+    from keeperlab.kernels.replay import keeper_commands
+
+    state = make_state(ball=(40.0, 0.0), ball_vel=(0.8, 0.3), attacker=(39.2, 0.0, 0.0),
+                       keeper=(46.0, 2.0, 180.0))
+    states = state[None, :].copy()
+    behaviours = np.array([INTERCEPT])
+    still = states.copy()
+    still[0, S.BVX] = still[0, S.BVY] = 0.0
+    assert np.array_equal(keeper_commands(states, behaviours, True),
+                          keeper_commands(still, behaviours, False))
+    assert not np.array_equal(keeper_commands(states, behaviours, False),
+                              keeper_commands(still, behaviours, False))

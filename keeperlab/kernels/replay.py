@@ -13,7 +13,12 @@ from .physics import advance, apply_command, resolve_collisions
 from .referee import IN_GAME, N_OUTCOMES
 from .state import ATTACKER, KEEPER, STATE_SIZE
 from .trial import BEHAVIOUR_AGENT2D, N_PATHS, policy_behaviour, step_cycle
-from .world_model import reset_attacker_belief, reset_beliefs
+from .world_model import (
+    believed_state,
+    keeper_opponent_control,
+    reset_attacker_belief,
+    reset_beliefs,
+)
 
 
 @kernel
@@ -50,13 +55,22 @@ def attacker_commands(states):
 
 
 @kernel
-def keeper_commands(states, behaviours):
+def keeper_commands(states, behaviours, opponent_control):
     """The keeper's command in each state for its behaviour (an HFO action code, or
-    BEHAVIOUR_AGENT2D for the Agent2D goalkeeper)."""
+    BEHAVIOUR_AGENT2D for the Agent2D goalkeeper). With ``opponent_control`` the keeper
+    decides on the state as its world model holds it, librcsc's kickable-opponent effect
+    included: the ball at rest while it believes the attacker can kick it
+    (:func:`.world_model.keeper_opponent_control`)."""
     n = states.shape[0]
     commands = np.zeros((n, 3))
+    seen = np.empty(STATE_SIZE)
     for i in range(n):
         state = states[i].copy()
+        if opponent_control:
+            reset_beliefs(state, True)
+            keeper_opponent_control(state)
+            believed_state(state, seen)
+            state[:] = seen
         if behaviours[i] == BEHAVIOUR_AGENT2D:
             agent2d_goalie_command(state, commands[i])
         else:

@@ -33,6 +33,13 @@ the side whose decisions the studies compare:
   decay (PlayerObject). The attacker is seen with the ball when it stands within the cone
   around the ball's direction, or within 3 m.
 
+- **A kickable opponent stops the ball.** Just before every decision librcsc sets the
+  believed ball's velocity to zero while the player believes the other can kick it and
+  cannot itself (world_model.cpp:1724-1733); the zero stays in the belief until a see brings
+  the ball's velocity (:func:`keeper_opponent_control`, :func:`attacker_opponent_control`;
+  ``TrialRules.opponent_control``). The keeper counts the cycles since it saw the ball and
+  the attacker for that test.
+
 - **Ghosts.** Nothing tells a player that the server placed the ball anew at a trial's
   reset: it goes on believing it where it was. A believed ball that should be in view and
   is not there in two sees is forgotten (librcsc's ghost check), and the player scans for it
