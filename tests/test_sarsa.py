@@ -229,8 +229,11 @@ def test_held_actions_take_fewer_decisions_and_are_counted():
 
 
 def test_a_cycle_cost_changes_learning():
+    # exploring every decision, both trainings play the same trials (the actions do not depend
+    # on the weights), so the weights differ by what the cost alone teaches: lower values
     conv = Convergence(max_episodes=30, min_episodes=30)
-    a, _ = train(seed=4, params=SarsaParams(), convergence=conv)
-    b, _ = train(seed=4, params=SarsaParams(cycle_cost=0.01), convergence=conv)
+    a, run_a = train(seed=4, params=SarsaParams(epsilon=1.0), convergence=conv)
+    b, run_b = train(seed=4, params=SarsaParams(epsilon=1.0, cycle_cost=0.01), convergence=conv)
+    np.testing.assert_array_equal(run_a.outcomes, run_b.outcomes)
     assert not np.array_equal(a.weights, b.weights)
     assert b.weights.sum() < a.weights.sum()
