@@ -9,11 +9,11 @@ flowchart counts, and a SHA-256 of every cycle's full state vector and both comm
 fingerprint of the current model (recorded first before the speed-up, at c23282f; re-recorded
 on purpose only when a fidelity change alters decisions or the state's layout: last for
 Body_HoldBall's keep-point terms, then the attacker-view slots, whose trace hashes changed and
-nothing else, then librcsc's kickable-opponent effect, the keeper's View_Tactical with librcsc's see
-synchronisation and its existKickableOpponent test, each of which changed the "world" perception's trials and the Sarsa runs and
-left the "quantised" and "full" ones as they were but for the trace hashes of the new
-world-model slots); ``tests/test_golden.py`` compares the current
-code against it.
+nothing else, then librcsc's kickable-opponent effect, the keeper's View_Tactical with
+librcsc's see synchronisation and its existKickableOpponent test, each of which changed the
+"world" perception's trials and the Sarsa runs and left the "quantised" and "full" ones as
+they were but for the trace hashes of the new world-model slots); ``tests/test_golden.py``
+compares the current code against it.
 
     python tests/golden.py    # rewrite tests/data/golden_decisions.json (only on purpose)
 """

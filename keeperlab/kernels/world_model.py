@@ -118,8 +118,8 @@ SYNCH_CONE = (60.0, 120.0, 180.0)  # deg, synch_see (player.cpp:2150-2177)
 SYNCH_INTERVAL = (1, 2, 3)  # cycles
 AGENT_CONE = (45.0, 90.0, 180.0)  # deg, standard timer (player.cpp:1579-1655)
 AGENT_PERIOD = (75.0, 150.0, 300.0)  # ms between sees, standard timer (player.cpp:1579-1655)
-SYNCH_PERIOD = (100.0, 200.0, 300.0)  # ms, synch_see
 CYCLE_MS = 100.0
+SYNCH_PERIOD = tuple(CYCLE_MS * n for n in SYNCH_INTERVAL)  # ms, synch_see
 # a fresh run's first see: librcsc's see synchronisation leaves the agent NARROW with its sees
 # 50 ms into the cycle (adjustSeeSynchSynchMode, player_agent.cpp:2910-2935)
 FIRST_SEE_MS = 50.0
@@ -432,6 +432,16 @@ def believes_self_kickable(sx, sy, bx, by, ball_count):
 
 
 @kernel
+def believes_opponent_controls(sx, sy, bx, by, ball_count, ox, oy, opponent_count, tackling):
+    """The condition of the kickable-opponent effect in one player's belief: it cannot kick the
+    ball itself and the opponent can (world_model.cpp:1727-1728)."""
+    if believes_self_kickable(sx, sy, bx, by, ball_count):
+        return False
+    return believes_opponent_kickable(sx, sy, ox, oy, opponent_count, bx, by, ball_count,
+                                      tackling)
+
+
+@kernel
 def keeper_opponent_control(state):
     """The keeper's believed ball stops while it believes the attacker can kick it and cannot
     itself: ``WorldModel::updateJustBeforeDecision`` sets the ball's velocity to zero then
@@ -442,12 +452,9 @@ def keeper_opponent_control(state):
     if state[WM_LOST] > 0.0:
         return
     k = KEEPER
-    sx, sy = state[k + PX], state[k + PY]
-    bx, by, count = state[WM_BX], state[WM_BY], state[WM_BALL_COUNT]
-    if believes_self_kickable(sx, sy, bx, by, count):
-        return
-    if believes_opponent_kickable(sx, sy, state[WM_AX], state[WM_AY], state[WM_ATT_COUNT], bx, by,
-                                  count, state[ATTACKER + FROZEN] > 0.0):
+    if believes_opponent_controls(state[k + PX], state[k + PY], state[WM_BX], state[WM_BY],
+                                  state[WM_BALL_COUNT], state[WM_AX], state[WM_AY],
+                                  state[WM_ATT_COUNT], state[ATTACKER + FROZEN] > 0.0):
         state[WM_BVX] = 0.0
         state[WM_BVY] = 0.0
 
@@ -459,18 +466,15 @@ def attacker_opponent_control(state, librcsc):
     (position count 0), or with ``librcsc`` its modelled belief (``AK_*``, while it holds one)."""
     if state[AWM_LOST] > 0.0:
         return
-    a = ATTACKER
-    sx, sy = state[a + PX], state[a + PY]
-    bx, by, count = state[AWM_BX], state[AWM_BY], state[AV_BALL_COUNT]
-    if believes_self_kickable(sx, sy, bx, by, count):
-        return
     if librcsc:
         if state[AK_KNOWN] <= 0.0:
             return
         ox, oy, o_count = state[AK_X], state[AK_Y], state[AK_POS_COUNT]
     else:
         ox, oy, o_count = state[KEEPER + PX], state[KEEPER + PY], 0.0
-    if believes_opponent_kickable(sx, sy, ox, oy, o_count, bx, by, count,
+    a = ATTACKER
+    if believes_opponent_controls(state[a + PX], state[a + PY], state[AWM_BX], state[AWM_BY],
+                                  state[AV_BALL_COUNT], ox, oy, o_count,
                                   state[KEEPER + FROZEN] > 0.0):
         state[AWM_BVX] = 0.0
         state[AWM_BVY] = 0.0
