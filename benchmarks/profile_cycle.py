@@ -35,11 +35,7 @@ import numpy as np
 from keeperlab import TrialRules
 from keeperlab.kernels import attacker as ka
 from keeperlab.kernels import trial as kt
-from keeperlab.kernels.keeper_actions import (
-    attacker_reach,
-    keeper_reach_for_opponent,
-    keeper_self_min,
-)
+from keeperlab.kernels.keeper_actions import keeper_reach_for_opponent
 from keeperlab.kernels.physics import advance, apply_command, recover_stamina, resolve_collisions
 from keeperlab.kernels.referee import analyse
 from keeperlab.kernels.sarsa import features, keeper_observation
@@ -74,6 +70,34 @@ except ImportError:  # a baseline from before it
     @numba.njit
     def tactical_view(seen, command, synch, see_ms):
         return 0
+try:  # the keeper's interception table, read by its decision and its view, since it exists
+    from keeperlab.kernels.intercept_table import attacker_reach, keeper_self_min, new_table
+
+    @numba.njit
+    def keeper_decides(s, rules, behaviour, command, see, synch, see_ms):
+        """The keeper's decision and, in a cycle with a see, its view, on one table."""
+        table = new_table()
+        path = kt.keeper_command(s, rules, behaviour, command, table)
+        if see:
+            path += tactical_view(s, command, synch, see_ms, table)
+        return path
+
+    @numba.njit
+    def view_alone(s, command, synch, see_ms):
+        return tactical_view(s, command, synch, see_ms, new_table())
+except ImportError:  # a baseline from before it: each computes its own reach
+    from keeperlab.kernels.keeper_actions import attacker_reach, keeper_self_min
+
+    @numba.njit
+    def keeper_decides(s, rules, behaviour, command, see, synch, see_ms):
+        path = kt.keeper_command(s, rules, behaviour, command)
+        if see:
+            path += tactical_view(s, command, synch, see_ms)
+        return path
+
+    @numba.njit
+    def view_alone(s, command, synch, see_ms):
+        return tactical_view(s, command, synch, see_ms)
 from keeperlab.simulator import KEEPERS, generators
 from keeperlab.tilecoding import TileCoder
 
@@ -97,10 +121,10 @@ ROWS = (
     (ATT_SELF_REACH, 1, "own reach, SelfInterceptV13 (ball not kickable)"),
     (ATT_OPP_REACH, 1, "keeper's reach, PlayerIntercept (ball not kickable)"),
     (ATT_INTERCEPT, 1, "Body_Intercept2009 (when it intercepts)"),
-    (KEEPER_ALL, 0, "keeper decision"),
+    (KEEPER_ALL, 0, "keeper decision and view"),
     (KEEPER_SELF_REACH, 1, "own reach, SelfInterceptV13"),
     (KEEPER_OPP_REACH, 1, "attacker's reach, PlayerIntercept"),
-    (KEEPER_VIEW, 0, "keeper's view (View_Tactical, in cycles with a see)"),
+    (KEEPER_VIEW, 1, "view alone (View_Tactical, in cycles with a see)"),
     (PHYSICS, 0, "physics: commands, movement, collisions, stamina"),
     (REFEREE, 0, "referee (analyse)"),
     (SARSA_FEATURES, 0, "Sarsa's feature coding (observation + tiles)"),
@@ -218,7 +242,9 @@ def _run(code, states, true, att, kee, flags, commands, behaviours, rules, rng, 
             sink += intercept_command(s, A, False, -52.5, keeper_reach_for_opponent(s), command)
         elif code == KEEPER_ALL:
             s[:] = kee[i]
-            sink += kt.keeper_command(s, rules, behaviours[i], command)
+            sink += keeper_decides(s, rules, behaviours[i], command,
+                                   HAS_VIEW and true[i, WM_SAW] > 0.0,
+                                   behaviours[i] == kt.BEHAVIOUR_AGENT2D, true[i, WM_SEE_MS])
         elif code == KEEPER_SELF_REACH and behaviours[i] != kt.BEHAVIOUR_NOOP:
             s[:] = kee[i]
             sink += keeper_self_min(s)
@@ -226,8 +252,8 @@ def _run(code, states, true, att, kee, flags, commands, behaviours, rules, rng, 
             s[:] = kee[i]
             sink += attacker_reach(s)
         elif code == KEEPER_VIEW and HAS_VIEW and true[i, WM_SAW] > 0.0:
-            sink += tactical_view(kee[i], commands[i, 1], behaviours[i] == kt.BEHAVIOUR_AGENT2D,
-                                  true[i, WM_SEE_MS])
+            sink += view_alone(kee[i], commands[i, 1], behaviours[i] == kt.BEHAVIOUR_AGENT2D,
+                               true[i, WM_SEE_MS])
         elif code == PHYSICS:
             s[:] = true[i]
             apply_command(s, ATTACKER, commands[i, 0], rng, 1.0)

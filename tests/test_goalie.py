@@ -9,6 +9,7 @@ from keeperlab import simulate
 from keeperlab.kernels import commands as cmd
 from keeperlab.kernels import goalie as G
 from keeperlab.kernels import state as S
+from keeperlab.kernels.intercept_table import new_table
 
 
 def test_a_danger_box_uses_the_next_ball_position():
@@ -88,10 +89,10 @@ def test_paths_with_a_teammate_are_never_taken():
 def test_catch_when_the_ball_is_within_1_25_m_in_the_box():
     state = make_state(ball=(51.4, 0.3), keeper=(52.5, 0.0, 180.0))
     command = np.zeros(3)
-    assert G.agent2d_goalie_command(state, command) == G.PATH_CATCH
+    assert G.agent2d_goalie_command(state, command, new_table()) == G.PATH_CATCH
     assert command[0] == cmd.CATCH
     state[S.KEEPER + S.CATCH_BAN] = 2
-    assert G.agent2d_goalie_command(state, command) != G.PATH_CATCH
+    assert G.agent2d_goalie_command(state, command, new_table()) != G.PATH_CATCH
 
 
 def test_no_catch_outside_the_shrunken_box():

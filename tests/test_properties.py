@@ -67,6 +67,7 @@ def test_attacker_never_kicks_an_unkickable_ball_and_catches_stay_in_reach(
         bx, by, bvx, bvy, ax, ay, a_body, kx, ky, k_body):
     from keeperlab.kernels import attacker, goalie, physics
     from keeperlab.kernels import commands as cmd
+    from keeperlab.kernels.intercept_table import new_table
 
     state = make_state(ball=(bx, by), ball_vel=(bvx, bvy), attacker=(ax, ay, a_body),
                        keeper=(kx, ky, k_body))
@@ -76,7 +77,7 @@ def test_attacker_never_kicks_an_unkickable_ball_and_catches_stay_in_reach(
     if command[0] == cmd.KICK:
         assert ball_distance <= C.KICKABLE_AREA
     keeper_distance = math.hypot(bx - kx, by - ky)
-    goalie.agent2d_goalie_command(state.copy(), command)
+    goalie.agent2d_goalie_command(state.copy(), command, new_table())
     if command[0] == cmd.CATCH:
         assert keeper_distance < C.GOALIE_CATCH_DISTANCE
     for direction in (-60.0, -22.6, 0.0, 22.6, 60.0):

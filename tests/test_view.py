@@ -7,6 +7,7 @@ from builders import make_state
 from keeperlab.kernels import state as S
 from keeperlab.kernels import view as V
 from keeperlab.kernels import world_model as W
+from keeperlab.kernels.intercept_table import new_table
 
 NOOP = np.zeros(3)
 
@@ -27,7 +28,7 @@ def _widths(state, synch, cycles):
         if state[S.WM_SAW] > 0.0:
             widths.append(int(state[S.WM_VIEW]))
         W.believed_state(state, seen)
-        V.choose_view(state, seen, NOOP, synch)
+        V.choose_view(state, seen, NOOP, synch, new_table())
     return widths, sees
 
 
@@ -47,20 +48,20 @@ def test_the_npc_goalie_stays_narrow_with_a_near_ball():
 
 def test_a_far_ball_asks_for_a_wider_view():
     seen = _fresh(ball=(25.0, 0.0))
-    assert V.tactical_view(seen, NOOP, False, 50.0) == W.NORMAL  # beyond 20 m
+    assert V.tactical_view(seen, NOOP, False, 50.0, new_table()) == W.NORMAL  # beyond 20 m
     seen = _fresh(ball=(5.0, 0.0))
-    assert V.tactical_view(seen, NOOP, False, 50.0) == W.WIDE  # beyond 40 m
+    assert V.tactical_view(seen, NOOP, False, 50.0, new_table()) == W.WIDE  # beyond 40 m
 
 
 def test_the_goalie_widens_for_a_ball_beyond_its_necks_reach():
     # ball 15 m away, behind the keeper (which faces the ball's opposite side)
     behind = _fresh(ball=(35.0, 0.0), keeper=(50.0, 0.0, 0.0))
-    assert V.tactical_view(behind, NOOP, False, 50.0) == W.WIDE
+    assert V.tactical_view(behind, NOOP, False, 50.0, new_table()) == W.WIDE
     # 115 deg off the body: past maxneckang + 45 / 2 - 3, short of + 90 / 2 - 3: NORMAL
     side = _fresh(ball=(50.0 - 15.0 * np.cos(np.radians(65.0)), -15.0 * np.sin(np.radians(65.0))),
                   keeper=(50.0, 0.0, 0.0))
-    assert V.tactical_view(side, NOOP, False, 50.0) == W.NORMAL
-    assert V.tactical_view(side, NOOP, True, 50.0) == W.NARROW  # 60 / 120 deg cones
+    assert V.tactical_view(side, NOOP, False, 50.0, new_table()) == W.NORMAL
+    assert V.tactical_view(side, NOOP, True, 50.0, new_table()) == W.NARROW  # 60 / 120 deg cones
 
 
 def test_a_change_is_granted_only_with_a_see_and_in_synch():
@@ -72,7 +73,7 @@ def test_a_change_is_granted_only_with_a_see_and_in_synch():
     state = _fresh(ball=(25.0, 0.0))
     seen = state.copy()
     state[S.WM_SAW] = 0.0  # no see this cycle: the view stays
-    V.choose_view(state, seen, NOOP, False)
+    V.choose_view(state, seen, NOOP, False, new_table())
     assert state[S.WM_VIEW] == W.NARROW
 
 

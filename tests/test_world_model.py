@@ -9,6 +9,7 @@ from builders import make_state
 from keeperlab.kernels import state as S
 from keeperlab.kernels import view as V
 from keeperlab.kernels import world_model as W
+from keeperlab.kernels.intercept_table import new_table
 
 K = S.KEEPER
 
@@ -144,7 +145,7 @@ def test_the_keeper_forgets_a_ghost_and_finds_the_ball():
     for t in range(20):
         W.update_beliefs(state, t, False, np.random.default_rng(0))
         W.believed_state(state, seen)
-        V.choose_view(state, seen, np.zeros(3), False)  # a lost ball: WIDE, as soon as it may
+        V.choose_view(state, seen, np.zeros(3), False, new_table())  # a lost ball: WIDE, as soon as it may
         if state[S.WM_LOST] > 0.0 and lost is None:
             lost = t
         if lost is not None and state[S.WM_LOST] == 0.0:

@@ -1207,7 +1207,7 @@ def believes_kickable(state, p):
     if state[AV_BALL_COUNT] > 0.0 or distance >= KICKABLE_AREA - FORCE_KICKABLE_MARGIN:
         return False
     reach = np.empty((INTERCEPT_CANDIDATES, N_FIELDS))
-    self_intercept(state, p, False, -PITCH_HALF_LENGTH, reach)
+    self_intercept(state, p, False, -PITCH_HALF_LENGTH, reach, True)
     self_min = int(reach[0, I_CYCLE])
     opp_min = keeper_reach_for_opponent(state)
     if self_min >= FORCE_KICKABLE_SELF or opp_min < self_min - FORCE_KICKABLE_LEAD:
@@ -1253,11 +1253,11 @@ def attacker_command(state, command):
         out = np.empty((MAX_CANDIDATES, 9))
         return execute_chain(state, p, chain_search(state, p, False, 0.0, 0.0, out), out, command)
     # the reach cycle is the first candidate's (the ball is not kickable): one search serves
-    # both it and the interception
-    reach = np.empty((INTERCEPT_CANDIDATES, N_FIELDS))
-    n = self_intercept(state, p, False, -PITCH_HALF_LENGTH, reach)
-    self_min = int(reach[0, I_CYCLE])
+    # both it and the interception, as far as Body_Intercept2009 can use it
     opp_min = keeper_reach_for_opponent(state)
+    reach = np.empty((INTERCEPT_CANDIDATES, N_FIELDS))
+    n = self_intercept(state, p, False, -PITCH_HALF_LENGTH, reach, False, opp_min)
+    self_min = int(reach[0, I_CYCLE])
     if self_min <= 3 or self_min < opp_min + 3:
         intercept_with(state, p, False, -PITCH_HALF_LENGTH, opp_min, reach, n, command)
         return DECISION_INTERCEPT

@@ -25,13 +25,9 @@ from ..constants import (
 from . import commands as cmd
 from .geometry import direction_deg, normalize_deg
 from .intercept import ball_position_after, ball_rest_position
+from .intercept_table import opponent_reach, self_reach
 from .jit import kernel
-from .keeper_actions import (
-    attacker_can_kick,
-    attacker_reach,
-    keeper_intercept_at,
-    keeper_self_min,
-)
+from .keeper_actions import attacker_can_kick, keeper_intercept
 from .physics import tackle_success_probability
 from .skills import (
     GO_TO_CYCLES,
@@ -357,14 +353,15 @@ def goalie_tackle(state, command):
 
 # --- Bhv_GoalieChaseBall --------------------------------------------------------------------
 @kernel
-def chase_ball(state, self_min, opp_min, command):
-    """``Bhv_GoalieChaseBall::execute`` (model §4.3)."""
+def chase_ball(state, self_min, opp_min, table, command):
+    """``Bhv_GoalieChaseBall::execute`` (model §4.3); ``table`` the interception table the
+    reach cycles come from."""
     if goalie_tackle(state, command):
         return
     margin = penalty_threshold(state)
     px, py = intercept_point_own(state, self_min)
     if -53.5 < px < PENALTY_LINE_X - margin and abs(py) < PENALTY_AREA_HALF_WIDTH - margin:
-        keeper_intercept_at(state, opp_min, command)
+        keeper_intercept(state, table, command)
         return
     kx, ky = keeper_own(state)
     bx, by = ball_own(state)
@@ -379,12 +376,12 @@ def chase_ball(state, self_min, opp_min, command):
     opponent_kicks = attacker_can_kick(state)
     if (not valid or line_distance < 1.04 or abs(iy) > DANGER_BOX_HALF_WIDTH) and not opponent_kicks:
         if self_min <= opp_min + 2 and px > -54.5:
-            keeper_intercept_at(state, opp_min, command)
+            keeper_intercept(state, table, command)
         else:
             catch_point_move(state, bx, by, command)
         return
     if not valid or abs(kx) > 53.8 or kx > -37.3 or abs(iy) > 18.86:
-        keeper_intercept_at(state, opp_min, command)
+        keeper_intercept(state, table, command)
         return
     ix, iy_inertia = own(*inertia_final_point(state, K))
     if math.hypot(ix - kx, iy_inertia - iy) < max(0.5, 0.2 + 0.1 * ball_distance(state)):
@@ -536,18 +533,19 @@ def basic_move(state, opp_min, command):
 
 # --- RoleGoalie -----------------------------------------------------------------------------
 @kernel
-def agent2d_goalie_command(state, command):
+def agent2d_goalie_command(state, command, table):
     """``RoleGoalie::execute``: catch when allowed, else chase or basic move by the
-    flowchart. Returns the flowchart path taken (PATH_*)."""
+    flowchart, reading the interception table ``table`` of this decision
+    (:func:`.intercept_table.new_table`). Returns the flowchart path taken (PATH_*)."""
     set_command(command, cmd.NONE, 0.0, 0.0)
     if can_catch(state):
         set_command(command, cmd.CATCH, catch_direction(state), 0.0)
         return PATH_CATCH
-    self_min = keeper_self_min(state)
-    opp_min = attacker_reach(state)
+    self_min = self_reach(state, table)
+    opp_min = opponent_reach(state, table)
     path = chase_situation(state, self_min, opp_min)
     if is_chase(path):
-        chase_ball(state, self_min, opp_min, command)
+        chase_ball(state, self_min, opp_min, table, command)
     else:
         basic_move(state, opp_min, command)
     return path

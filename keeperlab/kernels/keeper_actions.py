@@ -21,9 +21,10 @@ from ..constants import (
 )
 from . import commands as cmd
 from .intercept import player_reach_cycle
+from .intercept_table import candidates, opponent_reach, self_reach
 from .jit import kernel
 from .physics import tackle_success_probability
-from .self_intercept import intercept_command, self_reach_cycle
+from .self_intercept import intercept_with
 from .skills import (
     GO_TO_CYCLES,
     GO_TO_DIR_THRESHOLD,
@@ -78,21 +79,9 @@ def attacker_can_kick(state):
 
 
 @kernel
-def keeper_self_min(state):
-    """The keeper's own reach cycle (``SelfInterceptV13``, :mod:`.self_intercept`)."""
-    return self_reach_cycle(state, KEEPER, True, PITCH_HALF_LENGTH)
-
-
-@kernel
 def keeper_reach_for_opponent(state):
     """The keeper's reach cycle as the attacker predicts it (``PlayerIntercept``)."""
     return player_reach_cycle(state, KEEPER, True, ATTACKER)
-
-
-@kernel
-def attacker_reach(state):
-    """The attacker's reach cycle as the keeper predicts it (``PlayerIntercept``)."""
-    return player_reach_cycle(state, ATTACKER, False, KEEPER)
 
 
 @kernel
@@ -106,18 +95,11 @@ def try_tackle(state, p, command):
 
 
 @kernel
-def keeper_intercept(state, command):
-    """``Body_Intercept2009`` for the keeper."""
-    keeper_intercept_at(state, attacker_reach(state), command)
-
-
-@kernel
-def keeper_intercept_at(state, opp_min, command):
-    """``Body_Intercept2009`` for the keeper, the attacker's reach cycle ``opp_min`` (as the
-    keeper predicts it, :func:`attacker_reach`) known. With the ball within 2 m of it and
-    kickable by the attacker, and the attacker's next position farther from the goal than
-    the keeper's, the keeper runs at the attacker's next position; otherwise it intercepts
-    the ball."""
+def keeper_intercept(state, table, command):
+    """``Body_Intercept2009`` for the keeper, reading its interception table ``table``
+    (:mod:`.intercept_table`). With the ball within 2 m of it and kickable by the attacker,
+    and the attacker's next position farther from the goal than the keeper's, the keeper
+    runs at the attacker's next position; otherwise it intercepts the ball."""
     k = KEEPER
     ball_d = math.hypot(state[BX] - state[k + PX], state[BY] - state[k + PY])
     if ball_d < BLOCK_BALL_DISTANCE and attacker_can_kick(state):
@@ -130,19 +112,24 @@ def keeper_intercept_at(state, opp_min, command):
             go_to_point(state, k, ax, ay, BLOCK_TOLERANCE, MAX_POWER, GO_TO_DIR_THRESHOLD,
                         BLOCK_CYCLES, command)
             return
-    intercept_command(state, k, True, PITCH_HALF_LENGTH, opp_min, command)
+    n = candidates(state, table)
+    intercept_with(state, k, True, PITCH_HALF_LENGTH, opponent_reach(state, table), table[1],
+                   n, command)
 
 
 @kernel
-def keeper_move(state, command):
-    """HFO's ``MOVE`` for the keeper (``Bhv_BasicMove``, model §3.1)."""
+def keeper_move(state, table, command):
+    """HFO's ``MOVE`` for the keeper (``Bhv_BasicMove``, model §3.1), reading its
+    interception table ``table``. Its candidates are searched at once: when it does not
+    intercept, the search stops at the first (its reach is the attacker's + 3 or later,
+    past what Body_Intercept2009 could use), so it costs no more than the reach alone."""
     k = KEEPER
     if try_tackle(state, k, command):
         return
-    self_min = keeper_self_min(state)
-    opp_min = attacker_reach(state)
+    candidates(state, table)
+    self_min, opp_min = self_reach(state, table), opponent_reach(state, table)
     if self_min <= INTERCEPT_MARGIN_CYCLES or self_min < opp_min + INTERCEPT_MARGIN_CYCLES:
-        keeper_intercept_at(state, opp_min, command)
+        keeper_intercept(state, table, command)
         return
     ball_d = math.hypot(state[BX] - state[k + PX], state[BY] - state[k + PY])
     tolerance = max(1.0, 0.1 * ball_d)
@@ -152,10 +139,11 @@ def keeper_move(state, command):
 
 
 @kernel
-def keeper_action_command(state, action, command):
-    """The body command of the keeper's high-level ``action`` (MOVE or INTERCEPT)."""
+def keeper_action_command(state, action, command, table):
+    """The body command of the keeper's high-level ``action`` (MOVE or INTERCEPT), reading
+    the interception table ``table`` of this decision (:func:`.intercept_table.new_table`)."""
     set_command(command, cmd.NONE, 0.0, 0.0)
     if action == MOVE:
-        keeper_move(state, command)
+        keeper_move(state, table, command)
     else:
-        keeper_intercept(state, command)
+        keeper_intercept(state, table, command)

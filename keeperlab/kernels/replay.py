@@ -7,6 +7,7 @@ import numpy as np
 
 from .attacker import attacker_command
 from .goalie import agent2d_goalie_command
+from .intercept_table import new_table
 from .jit import kernel
 from .keeper_actions import keeper_action_command
 from .physics import advance, apply_command, resolve_collisions
@@ -72,9 +73,9 @@ def keeper_commands(states, behaviours, opponent_control):
             believed_state(state, seen)
             state[:] = seen
         if behaviours[i] == BEHAVIOUR_AGENT2D:
-            agent2d_goalie_command(state, commands[i])
+            agent2d_goalie_command(state, commands[i], new_table())
         else:
-            keeper_action_command(state, behaviours[i], commands[i])
+            keeper_action_command(state, behaviours[i], commands[i], new_table())
     return commands
 
 

@@ -80,6 +80,8 @@ from .skills import (
 from .state import BODY, BVX, BVY, BX, BY, EFFORT, PVX, PVY, PX, PY, STAMINA
 
 MAX_CYCLE = 30  # InterceptTable MAX_CYCLE
+OPPONENT_RATE = 0.7  # Body_Intercept2009 leaves out candidates from 0.7 x opp_min on
+NO_OPPONENT = 1000  # an opponent's reach beyond any search: self_intercept searches in full
 CONTROL_BUFFER = 0.15  # m, control_area_buf
 SHORT_STEPS = 5  # MAX_SHORT_STEP
 MIN_TURN_THRESHOLD = 12.5  # deg, MIN_TURN_THR
@@ -343,11 +345,24 @@ def _one_dash(state, p, control, bx, by, out, n):
 
 
 @kernel
-def self_intercept(state, p, goalie, toward_goal, out, first_only=False):
+def unused_from(cycle, goalie, opp_min):
+    """Whether :func:`best_intercept`, given the opponent's reach ``opp_min``, takes no
+    candidate of ``cycle`` or later but the first: it leaves out every candidate from
+    0.7 x opp_min on, except, for a goalie, those it may take in its box (before
+    opp_min - 1) or aggressively (before opp_min - 5)."""
+    if cycle < opp_min * OPPONENT_RATE:
+        return False
+    return not goalie or cycle >= opp_min - 1
+
+
+@kernel
+def self_intercept(state, p, goalie, toward_goal, out, first_only=False, opp_min=NO_OPPONENT):
     """The candidates (rows of ``out``) of player block ``p``; returns how many, ordered by
     cycle then turns. ``toward_goal`` is the defended goal's x (+52.5 for the keeper) for the
     goalie's back-dash rule. With ``first_only`` the search stops at the first candidate
-    (all the reach cycle needs)."""
+    (all the reach cycle needs); given the opponent's reach ``opp_min`` it stops, once it
+    has a candidate, at the first cycle whose candidates Body_Intercept2009 would not take
+    (:func:`unused_from`): the rows it leaves out are never read."""
     n = 0
     px, py = state[p + PX], state[p + PY]
     pvx, pvy = state[p + PVX], state[p + PVY]
@@ -373,6 +388,8 @@ def self_intercept(state, p, goalie, toward_goal, out, first_only=False):
     first = 0
     for cycle in range(2, MAX_CYCLE + 1):
         if first > 0 and cycle > first + SEARCH_AFTER_FIRST:
+            break
+        if n > 0 and unused_from(cycle, goalie, opp_min):
             break
         f = ball_travel_factor(cycle)
         bx = state[BX] + state[BVX] * f
@@ -468,15 +485,20 @@ GOALIE_BOX_X = 37.0  # m: x' < -37 in the goalie's own frame (the box shrunk by 
 GOALIE_BOX_HALF_WIDTH = 19.16  # m
 GOALIE_BEST_GAP = 0.5 * CATCHABLE_REACH  # m, 0.65
 GOALIE_AGGRESSIVE_GAP = 0.5 * KICKABLE_AREA  # m, 0.5425
-OPPONENT_RATE = 0.7  # candidates from 0.7 x opp_min on are left out
 FACE_X = 50.5  # m: with no dash needed, face (50.5, 0.75 y) in the own frame
 FINAL_POINT_TOLERANCE = 2.0  # m
 
 
 @kernel
+def in_kickable_area(state, p):
+    """The ball within player block ``p``'s kickable area (the true distance)."""
+    return math.hypot(state[BX] - state[p + PX], state[BY] - state[p + PY]) <= KICKABLE_AREA
+
+
+@kernel
 def self_reach_cycle(state, p, goalie, toward_goal):
     """``InterceptTable::selfReachCycle``: the first candidate's cycle (0 when kickable)."""
-    if math.hypot(state[BX] - state[p + PX], state[BY] - state[p + PY]) <= KICKABLE_AREA:
+    if in_kickable_area(state, p):
         return 0
     out = np.empty((2, N_FIELDS))
     self_intercept(state, p, goalie, toward_goal, out, True)
@@ -578,7 +600,7 @@ def intercept_command(state, p, goalie, toward_goal, opp_min, command):
     dash); else its dash, with the exact power near a slow ball, or a look turn when a far
     interception needs almost no dash. Returns the reach cycle used."""
     out = np.empty((MAX_CANDIDATES, N_FIELDS))
-    n = self_intercept(state, p, goalie, toward_goal, out)
+    n = self_intercept(state, p, goalie, toward_goal, out, False, opp_min)
     return intercept_with(state, p, goalie, toward_goal, opp_min, out, n, command)
 
 

@@ -22,6 +22,7 @@ from .attacker_view import (
 )
 from .geometry import direction_deg, normalize_deg
 from .goalie import N_PATHS, agent2d_goalie_command
+from .intercept_table import new_table
 from .jit import kernel
 from .keeper_actions import INTERCEPT, MOVE, keeper_action_command
 from .perception import perceive
@@ -73,16 +74,17 @@ def in_agent_start(state, rules):
 
 
 @kernel
-def keeper_command(state, rules, behaviour, command):
-    """Body command of the keeper for a behaviour code; returns the Agent2D flowchart path
-    taken, or -1 for the other behaviours. An HFO action (MOVE, INTERCEPT) sends nothing in
-    the agent's start cycles."""
+def keeper_command(state, rules, behaviour, command, table):
+    """Body command of the keeper for a behaviour code, reading the interception table
+    ``table`` of this decision; returns the Agent2D flowchart path taken, or -1 for the
+    other behaviours. An HFO action (MOVE, INTERCEPT) sends nothing in the agent's start
+    cycles."""
     if behaviour == BEHAVIOUR_AGENT2D:
-        return agent2d_goalie_command(state, command)
+        return agent2d_goalie_command(state, command, table)
     if behaviour == BEHAVIOUR_NOOP or in_agent_start(state, rules):
         command[0] = cmd.NONE
     else:
-        keeper_action_command(state, behaviour, command)
+        keeper_action_command(state, behaviour, command, table)
     return -1
 
 
@@ -92,11 +94,13 @@ def decide(state, rules, behaviour, commands):
     (``TrialRules.perception``): with "world" the keeper on its world model and the attacker
     on its belief of the ball (searching for it while it is lost), with "quantised" both on
     what they see this cycle, with "full" both on the true state. The attacker's queued
-    intention is carried back into the true state. Returns the keeper's flowchart path."""
+    intention is carried back into the true state. The keeper's decision and its view read
+    one interception table (:mod:`.intercept_table`). Returns the keeper's flowchart path."""
     mode = rules[rp.PERCEPTION]
+    table = new_table()
     if mode == rp.PERCEPTION_FULL:
         attacker_command(state, commands[0])
-        return keeper_command(state, rules, behaviour, commands[1])
+        return keeper_command(state, rules, behaviour, commands[1], table)
     seen = np.empty_like(state)
     if mode == rp.PERCEPTION_QUANTISED:
         perceive(state, ATTACKER, seen)
@@ -118,10 +122,10 @@ def decide(state, rules, behaviour, commands):
             look(state, decision, next_body_after(state, commands[0]),
                  attacker_view_width(state))
         believed_state(state, seen)
-        path = keeper_command(seen, rules, behaviour, commands[1])
-        choose_view(state, seen, commands[1], behaviour == BEHAVIOUR_AGENT2D)
+        path = keeper_command(seen, rules, behaviour, commands[1], table)
+        choose_view(state, seen, commands[1], behaviour == BEHAVIOUR_AGENT2D, table)
         return path
-    return keeper_command(seen, rules, behaviour, commands[1])
+    return keeper_command(seen, rules, behaviour, commands[1], table)
 
 
 @kernel

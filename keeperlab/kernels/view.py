@@ -38,8 +38,8 @@ from ..constants import (
 from . import commands as cmd
 from .geometry import direction_deg, normalize_deg, unit_deg
 from .intercept import ball_travel_factor
+from .intercept_table import opponent_reach, self_reach
 from .jit import kernel
-from .keeper_actions import attacker_reach, keeper_self_min
 from .physics import dash_direction_rate
 from .state import (
     BODY,
@@ -104,12 +104,13 @@ def queued_next_self(state, command):
 
 
 @kernel
-def tactical_view(seen, command, synch, see_ms):
+def tactical_view(seen, command, synch, see_ms, table):
     """``View_Tactical::doDefault`` for the keeper on its believed state ``seen`` after its
-    body ``command``: the width it asks for (NARROW, NORMAL, WIDE)."""
+    body ``command``, the reach cycles from the decision's interception table ``table``:
+    the width it asks for (NARROW, NORMAL, WIDE)."""
     if seen[WM_LOST] > 0.0:
         return WIDE
-    reach = min(keeper_self_min(seen), attacker_reach(seen))
+    reach = min(self_reach(seen, table), opponent_reach(seen, table))
     f = ball_travel_factor(reach)
     px, py = seen[BX] + seen[BVX] * f, seen[BY] + seen[BVY] * f
     sx, sy, body = queued_next_self(seen, command)
@@ -150,14 +151,14 @@ def may_change_view(width, synch, see_ms):
 
 
 @kernel
-def choose_view(state, seen, command, synch):
-    """After the keeper's decision: the width View_Tactical asks for, granted in a cycle with
-    a see as librcsc allows, and the next see rescheduled one period of the new width after
-    this cycle's see."""
+def choose_view(state, seen, command, synch, table):
+    """After the keeper's decision, which read the interception table ``table`` on ``seen``:
+    the width View_Tactical asks for, granted in a cycle with a see as librcsc allows, and
+    the next see rescheduled one period of the new width after this cycle's see."""
     if state[WM_SAW] <= 0.0:
         return
     see_ms = state[WM_SEE_MS]
-    width = tactical_view(seen, command, synch, see_ms)
+    width = tactical_view(seen, command, synch, see_ms, table)
     if width != int(state[WM_VIEW]) and may_change_view(width, synch, see_ms):
         state[WM_VIEW] = width
         state[WM_NEXT_SEE] = see_ms + see_period(width, synch)

@@ -1,0 +1,89 @@
+"""The keeper's interception table: its own reach, the attacker's, and its own interception
+candidates, each computed at most once per decision on the keeper's belief and read by every
+behaviour of that decision and by its view (model §3.1).
+
+librcsc builds one ``InterceptTable`` per cycle (``WorldModel::updateJustBeforeDecision``,
+rcsc/player/intercept_table.cpp) before the player decides; its behaviours
+(``Bhv_BasicMove``, ``RoleGoalie``, ``Body_Intercept2009``) and ``View_Tactical`` all read
+that one table. Here it is filled lazily, so that a decision that needs no reach (the
+Agent2D goalie's catch, a tackle, HFO's NOOP steps) computes none, and what it holds is
+what the separate searches would return, bit for bit:
+
+- ``self_min``: ``InterceptTable::selfReachCycle`` (0 when the ball is kickable), the first
+  candidate of SelfInterceptV13 (:func:`.self_intercept.self_reach_cycle`);
+- ``opp_min``: the attacker's reach as the keeper predicts it (``PlayerIntercept``);
+- the candidates of SelfInterceptV13 as far as Body_Intercept2009 can use them with that
+  ``opp_min`` (:func:`.self_intercept.unused_from`); their first row is ``self_min``'s.
+
+A table is a tuple ``(counts, rows)``: int64[3] (self_min, opp_min, candidate rows; -1 until
+computed) and float64[MAX_CANDIDATES, N_FIELDS] (:mod:`.self_intercept`'s candidate rows).
+"""
+
+import numpy as np
+
+from ..constants import PITCH_HALF_LENGTH
+from .intercept import player_reach_cycle
+from .jit import kernel
+from .self_intercept import (
+    I_CYCLE,
+    MAX_CANDIDATES,
+    N_FIELDS,
+    in_kickable_area,
+    self_intercept,
+    self_reach_cycle,
+)
+from .state import ATTACKER, KEEPER
+
+SELF_MIN, OPP_MIN, N_ROWS = 0, 1, 2  # slots of a table's counts
+UNKNOWN = -1
+
+
+@kernel
+def new_table():
+    """An empty table for one decision."""
+    return np.full(3, UNKNOWN, np.int64), np.empty((MAX_CANDIDATES, N_FIELDS))
+
+
+@kernel
+def keeper_self_min(state):
+    """The keeper's own reach cycle (``SelfInterceptV13``, :mod:`.self_intercept`)."""
+    return self_reach_cycle(state, KEEPER, True, PITCH_HALF_LENGTH)
+
+
+@kernel
+def attacker_reach(state):
+    """The attacker's reach cycle as the keeper predicts it (``PlayerIntercept``)."""
+    return player_reach_cycle(state, ATTACKER, False, KEEPER)
+
+
+@kernel
+def opponent_reach(state, table):
+    """The attacker's reach cycle, from ``table`` (computed the first time)."""
+    counts = table[0]
+    if counts[OPP_MIN] == UNKNOWN:
+        counts[OPP_MIN] = attacker_reach(state)
+    return counts[OPP_MIN]
+
+
+@kernel
+def self_reach(state, table):
+    """The keeper's reach cycle, from ``table`` (its candidates' first row when they are
+    there, else a search for the first candidate alone)."""
+    counts = table[0]
+    if counts[SELF_MIN] == UNKNOWN:
+        counts[SELF_MIN] = keeper_self_min(state)
+    return counts[SELF_MIN]
+
+
+@kernel
+def candidates(state, table):
+    """The keeper's interception candidates as Body_Intercept2009 reads them with the
+    attacker's reach: the number of rows of ``table[1]`` that hold them."""
+    counts, rows = table
+    if counts[N_ROWS] == UNKNOWN:
+        counts[N_ROWS] = self_intercept(state, KEEPER, True, PITCH_HALF_LENGTH, rows, False,
+                                        opponent_reach(state, table))
+        if counts[SELF_MIN] == UNKNOWN:
+            # selfReachCycle: 0 for a kickable ball, else the first candidate's cycle
+            counts[SELF_MIN] = 0 if in_kickable_area(state, KEEPER) else int(rows[0, I_CYCLE])
+    return counts[N_ROWS]
