@@ -652,13 +652,18 @@ def can_shoot_from(state, x, y):
     a_lo = direction_deg(PITCH_HALF_LENGTH - x, -half - y)
     a_hi = direction_deg(PITCH_HALF_LENGTH - x, half - y)
     g = direction_deg(state[k + PX] - x, state[k + PY] - y)
-    dk = math.hypot(state[k + PX] - x, state[k + PY] - y)
-    cone = math.degrees(math.asin(min(1.0, GOALIE_HIDDEN_HALF_WIDTH / max(dk, 1e-9))))
-    clear = cone + SHOOT_CHANCE_CLEAR_ANGLE
     lo = normalize_deg(a_lo - g)
     hi = normalize_deg(a_hi - g)
     if hi < lo:
         return True  # the goal interval wraps behind the goalie direction
+    # the cone's half-angle lies in [0, 90] deg: decide without it where its bounds do
+    if lo <= -(90.0 + SHOOT_CHANCE_CLEAR_ANGLE) or hi >= 90.0 + SHOOT_CHANCE_CLEAR_ANGLE:
+        return True
+    if lo > -SHOOT_CHANCE_CLEAR_ANGLE and hi < SHOOT_CHANCE_CLEAR_ANGLE:
+        return False
+    dk = math.hypot(state[k + PX] - x, state[k + PY] - y)
+    cone = math.degrees(math.asin(min(1.0, GOALIE_HIDDEN_HALF_WIDTH / max(dk, 1e-9))))
+    clear = cone + SHOOT_CHANCE_CLEAR_ANGLE
     return lo <= -clear or hi >= clear
 
 

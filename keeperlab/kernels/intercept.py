@@ -163,6 +163,9 @@ def cycles_to_reach_distance(distance):
     return dash_cycles(distance - 0.001)
 
 
+TURN_MARGIN_MIN = 15.0  # deg, predict_player_turn_cycle's least margin (field_analyzer.cpp:133)
+
+
 @kernel
 def predict_player_turn_cycle(body, speed, distance, target_angle, dist_thr, back_dash):
     """librcsc ``FieldAnalyzer::predict_player_turn_cycle`` (HFO src/chain_action/
@@ -174,9 +177,11 @@ def predict_player_turn_cycle(body, speed, distance, target_angle, dist_thr, bac
     angle = abs(normalize_deg(target_angle - body))
     if back_dash and distance < BACK_DASH_DISTANCE and angle > 90.0:
         angle = abs(angle - 180.0)
+    if angle <= TURN_MARGIN_MIN:
+        return 0  # within the least margin (no asin needed)
     margin = 180.0
     if dist_thr < distance:
-        margin = max(15.0, math.degrees(math.asin(dist_thr / distance)))
+        margin = max(TURN_MARGIN_MIN, math.degrees(math.asin(dist_thr / distance)))
     turns = 0
     while angle > margin:
         angle -= MAX_MOMENT / (1.0 + INERTIA_MOMENT * speed)
@@ -257,13 +262,15 @@ def _opponent_turns(px, py, vx, vy, body, cycle, control, tx, ty):
     f = player_travel_factor(cycle)
     dx, dy = tx - (px + vx * f), ty - (py + vy * f)
     d = math.hypot(dx, dy)
+    angle = abs(normalize_deg(direction_deg(dx, dy) - body))
+    if d < BACK_DASH_DISTANCE and angle > 90.0:
+        angle = 180.0 - angle
+    if angle <= OPPONENT_TURN_MARGIN:
+        return 0  # within the least margin (no asin needed)
     margin = 180.0
     if control < d:
         margin = math.degrees(math.asin(control / d))
     margin = max(margin, OPPONENT_TURN_MARGIN)
-    angle = abs(normalize_deg(direction_deg(dx, dy) - body))
-    if d < BACK_DASH_DISTANCE and angle > 90.0:
-        angle = 180.0 - angle
     return 1 if angle > margin else 0
 
 

@@ -413,8 +413,10 @@ def self_intercept(state, p, goalie, toward_goal, out, first_only=False, opp_min
             continue
         target = direction_deg(bx - ix, by - iy)
         error = abs(normalize_deg(target - body))
-        margin = max(MIN_TURN_THRESHOLD, math.degrees(math.asin(min(1.0, max(0.5, control - 0.25)
-                                                                     / max(d, 1e-9)))))
+        margin = MIN_TURN_THRESHOLD  # enough for a ball within it: no turn, no back dash
+        if error > MIN_TURN_THRESHOLD:
+            margin = max(MIN_TURN_THRESHOLD, math.degrees(math.asin(
+                min(1.0, max(0.5, control - 0.25) / max(d, 1e-9)))))
         # forward and back: the one needing fewer turns, else the one ending closer
         best_turns = -1
         best_gap = 0.0
