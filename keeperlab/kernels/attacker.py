@@ -332,14 +332,17 @@ def ball_cycles_to_travel(speed, length):
 
 
 @kernel
-def shoot_targets_y(state, i):
-    """y of the i-th of 25 targets between the posts, each post narrowed by
-    min(1.5, 0.6 + 0.042 x distance from the ball to that post)."""
+def shoot_targets_y(state):
+    """y of the 25 targets between the posts, each post narrowed by min(1.5, 0.6 + 0.042 x
+    distance from the ball to that post)."""
     d_left = math.hypot(PITCH_HALF_LENGTH - state[BX], -GOAL_HALF_WIDTH - state[BY])
     d_right = math.hypot(PITCH_HALF_LENGTH - state[BX], GOAL_HALF_WIDTH - state[BY])
     lo = -GOAL_HALF_WIDTH + min(1.5, 0.6 + 0.042 * d_left)
     hi = GOAL_HALF_WIDTH - min(1.5, 0.6 + 0.042 * d_right)
-    return lo + (hi - lo) * i / (SHOOT_TARGETS - 1)
+    ys = np.empty(SHOOT_TARGETS)
+    for i in range(SHOOT_TARGETS):
+        ys[i] = lo + (hi - lo) * i / (SHOOT_TARGETS - 1)
+    return ys
 
 
 @kernel
@@ -371,11 +374,15 @@ def best_shot(state, p):
     if state[BX] > SHOOT_CLOSE_X and abs(state[BY]) < GOAL_HALF_WIDTH:
         tx = state[p + PX] + SHOOT_CLOSE_TARGET_DX
     goalie_dir = direction_deg(state[k + PX] - state[BX], state[k + PY] - state[BY])
+    ys = shoot_targets_y(state)
+    lengths = np.empty(SHOOT_TARGETS)
+    angles = np.empty(SHOOT_TARGETS)
     bounds = np.empty(SHOOT_TARGETS)
     for i in range(SHOOT_TARGETS):
-        ty = shoot_targets_y(state, i)
+        ty = ys[i]
         length = math.hypot(tx - state[BX], ty - state[BY])
         angle = direction_deg(tx - state[BX], ty - state[BY])
+        lengths[i], angles[i] = length, angle
         delta = abs(normalize_deg(angle - goalie_dir))
         one_kick = 50.0  # an upper bound: whether one kick suffices needs the speed search
         bounds[i] = max((201.0 + one_kick) * _goalie_rate(delta, 1.0),
@@ -391,9 +398,7 @@ def best_shot(state, p):
         i = order[j]
         if bounds[i] < best:
             break  # no later target can beat it (they are visited by their bound)
-        ty = shoot_targets_y(state, i)
-        length = math.hypot(tx - state[BX], ty - state[BY])
-        angle = direction_deg(tx - state[BX], ty - state[BY])
+        ty, length, angle = ys[i], lengths[i], angles[i]
         one = one_kick_max_speed(state, p, angle)
         speed = max((length + 5.0) * (1.0 - BALL_DECAY), one, SHOOT_MIN_SPEED)
         speed = min(speed, BALL_SPEED_MAX)
@@ -780,11 +785,10 @@ def self_passes(state, p, cache, out, n):
             cycles = 1 + turns + dashes
             vx, vy = kick_velocity_to(state, tx, ty, cycles)
             first = math.hypot(vx, vy)
-            reachable = first <= max_speed_along(state[BVX], state[BVY], accel_max, vx / first,
-                                                 vy / first)
-            next_gap = math.hypot(state[BX] + vx - cache[0, 0], state[BY] + vy - cache[0, 1])
-            if (reachable
-                    and next_gap >= KICK_COLLISION_DISTANCE
+            # each test only when the ones before it pass
+            if (first <= max_speed_along(state[BVX], state[BVY], accel_max, vx / first, vy / first)
+                    and math.hypot(state[BX] + vx - cache[0, 0],
+                                   state[BY] + vy - cache[0, 1]) >= KICK_COLLISION_DISTANCE
                     and not goalie_controls_next(state, state[BX] + vx, state[BY] + vy, gux, guy)
                     and not self_pass_goalie_first(state, p, tx, ty, cycles)):
                 found += 1

@@ -297,6 +297,8 @@ def _one_dash(state, p, control, bx, by, out, n):
         ux, uy = unit_deg(angle)
         rel_x = (bx - mx) * ux + (by - my) * uy
         rel_y = -(bx - mx) * uy + (by - my) * ux
+        if abs(rel_y) > control_buf:
+            continue  # too far off this dash line for any power (both attempts below skip it)
         forward = min(max(stamina - STAMINA_SAFETY, 0.0), MAX_POWER)
         back = min(max((stamina - STAMINA_SAFETY) * -0.5, -MAX_POWER), 0.0)
         power = -1000.0
@@ -309,8 +311,7 @@ def _one_dash(state, p, control, bx, by, out, n):
             gx, gy = _capped_accel(vx, vy, back * rate * ux, back * rate * uy)
             forward_x = fx * ux + fy * uy
             back_x = gx * ux + gy * uy
-            if abs(rel_y) > control_buf or \
-                    _segment_distance(forward_x, back_x, rel_x, rel_y) > control_buf:
+            if _segment_distance(forward_x, back_x, rel_x, rel_y) > control_buf:
                 continue
             if back_x < rel_x < forward_x:
                 power = _trap_power(rel_x, rel_y, angle, effort, body, forward_x, back_x)
