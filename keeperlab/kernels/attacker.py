@@ -156,6 +156,7 @@ CHAIN_MAX_EVALUATIONS = 500  # ActionChainGraph DEFAULT_MAX_EVALUATE_LIMIT
 MAX_CANDIDATES = DRIBBLE_DIRECTIONS * 3 + SELF_PASS_DIRECTIONS * SELF_PASS_MAX_COURSES + 1
 SHOOT_CHANCE_DISTANCE = 17.0  # m, FieldAnalyzer::can_shoot_from radius
 SHOOT_CHANCE_POST_MARGIN = 0.5  # m each side
+SHOOT_GOALIE_AREA_BONUS_MAX = 5.0  # cycles: bound(0, posCount, 5) (shoot_generator.cpp:564-569)
 SHOOT_CHANCE_CLEAR_ANGLE = 20.0  # deg beyond the goalie's hidden cone
 GOALIE_HIDDEN_HALF_WIDTH = 1.2  # m, catchable_area_l: the cone half-angle is asin(1.2 / d)
 SHOOT_CHANCE_BONUS = 1.0e6
@@ -254,14 +255,16 @@ def maybe_goalie_catch(state, p, angle, speed, length):
     along ``angle`` at first ``speed`` to a target ``length`` m away: 2 if the goalie
     catches it, 1 if it may ("goalie never reach" cleared), 0 if it never reaches it.
 
-    With the goalie's position known this cycle (position count 0): it cannot catch a shot
-    it is more than 1 m behind; from the cycle its lateral distance allows, it catches the
-    ball when its inertia point is within control + 0.15 (control = 1.30 in the penalty
-    area, with 2 % of its distance from the kicker taken off as seeing noise, else 1.085),
-    or when its turns (``predict_player_turn_cycle`` with control + 0.1, back dash allowed;
-    +1 cycle when it turns) and dashes over (distance - 0.9 control) x 0.999 fit into the
-    cycle (outside the area one cycle less). In the area a reach within one cycle more
-    makes it "maybe"."""
+    It cannot catch a shot it is more than 1 m behind; from the cycle its lateral distance
+    allows, it catches the ball when its inertia point is within control + 0.15 (control =
+    1.30 in the penalty area, with 2 % of its distance from the kicker taken off as seeing
+    noise, else 1.085), or when its turns (``predict_player_turn_cycle`` with control + 0.1,
+    back dash allowed; +1 cycle when it turns; none when its body was not seen for more than
+    a cycle) and dashes over (distance - 0.9 control) x 0.999 fit into the cycle plus a
+    bonus for the cycles n since the attacker saw it: min(n, 5) in the area, min(max(0,
+    n - 1), 1) - 1 outside (shoot_generator.cpp:538-569). In the area a reach within n + 1
+    cycles more makes it "maybe". n is 0 but with ``perception="librcsc"``, where the
+    attacker keeps a belief of the goalie (:mod:`.attacker_view`)."""
     if goalie_ignored_by_shot(state, p, angle):
         return 0
     ux, uy = unit_deg(angle)
@@ -285,6 +288,7 @@ def goalie_catch_along(state, p, ux, uy, speed, length):
     gvx = state[k + PVX]
     gvy = state[k + PVY]
     gspeed = math.hypot(gvx, gvy)
+    pos_count = max(0.0, state[AK_POS_COUNT])  # cycles since the attacker saw the goalie
     maybe = 0
     for cycle in range(min_cycle, reach_step):
         travelled = speed * ball_travel_factor(cycle)
@@ -306,15 +310,21 @@ def goalie_catch_along(state, p, ux, uy, speed, length):
         if cycle > 1:
             dash_dist = (dash_dist - SHOOT_GOALIE_DASH_CONTROL * control) * 0.999
         n_dash = cycles_to_reach_distance(dash_dist)
-        if n_dash > cycle:
+        if n_dash > cycle + pos_count:
             continue
-        n_turn = predict_player_turn_cycle(state[k + BODY], gspeed, target_dist,
-                                           direction_deg(bx - ix, by - iy), control + 0.1, True)
+        n_turn = 0
+        if state[AK_BODY_COUNT] <= 1.0:
+            n_turn = predict_player_turn_cycle(state[k + BODY], gspeed, target_dist,
+                                               direction_deg(bx - ix, by - iy), control + 0.1,
+                                               True)
         n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
-        bonus = 0 if in_area else -1
+        if in_area:
+            bonus = min(pos_count, SHOOT_GOALIE_AREA_BONUS_MAX)
+        else:
+            bonus = min(max(0.0, pos_count - 1.0), 1.0) - 1.0
         if n_step <= cycle + bonus:
             return 2
-        if in_area and n_step <= cycle + 1:
+        if in_area and n_step <= cycle + pos_count + 1:
             maybe = 1
     return maybe
 
