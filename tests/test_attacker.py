@@ -152,6 +152,26 @@ def test_the_shoot_generators_goalie_model():
     assert att.maybe_goalie_catch(wide, A, 15.0, 3.0, 14.8) == 0  # far post, full speed
 
 
+def test_the_goalie_check_counts_the_cycles_since_the_attacker_saw_it():
+    # maybeGoalieCatch: a goalie not seen for n cycles gets n more cycles to dash and a bonus
+    # of up to 5 in the box (up to 0 outside); a stale body needs no turn. So a count never
+    # turns a catch into a miss, and over a grid of goalie positions it adds catches.
+    added = 0
+    for gx in np.arange(44.0, 52.5, 1.0):
+        for gy in np.arange(-6.0, 6.5, 1.0):
+            for body in (0.0, 90.0, 180.0):
+                state = make_state(ball=(36.0, 4.0), attacker=(35.5, 4.0, 0.0),
+                                   keeper=(gx, gy, body))
+                fresh = att.maybe_goalie_catch(state, S.ATTACKER, -10.0, 2.7, 18.0)
+                state[S.AK_POS_COUNT] = 3.0
+                stale = att.maybe_goalie_catch(state, S.ATTACKER, -10.0, 2.7, 18.0)
+                state[S.AK_BODY_COUNT] = 2.0
+                no_body = att.maybe_goalie_catch(state, S.ATTACKER, -10.0, 2.7, 18.0)
+                assert fresh <= stale <= no_body
+                added += stale > fresh
+    assert added > 0
+
+
 def test_standing_keeper_concedes_most_shots_from_inside_20_m():
     rules = TrialRules(ball_x_min=0.66, ball_x_max=0.72, ball_y_min=-0.15, ball_y_max=0.15,
                        offense_on_ball=1)
