@@ -52,6 +52,17 @@ def test_the_cut_search_gives_body_intercept2009_the_same_choice(states, player)
     assert shorter > 0.2 * len(states)  # the cut does cut
 
 
+@pytest.mark.parametrize("player", ["keeper", "attacker"])
+def test_a_first_candidate_search_goes_on_as_the_whole_search(states, player):
+    p, goalie, toward = (K, True, 52.5) if player == "keeper" else (A, False, -52.5)
+    for state in states:
+        out = np.empty((I.MAX_CANDIDATES, I.N_FIELDS))
+        first = I.self_intercept(state, p, goalie, toward, out, True)
+        n = I.resume_intercept(state, p, goalie, toward, out, first, 9)
+        whole, n_whole = _search(state, p, goalie, toward, 9)
+        assert n == n_whole and np.array_equal(out[:n], whole[:n])
+
+
 def test_unused_from_follows_best_intercepts_rules():
     # 0.7 x opp_min for any player; a goalie's box candidates until opp_min - 1
     assert not I.unused_from(6, False, 10) and I.unused_from(7, False, 10)
@@ -65,9 +76,11 @@ def test_the_table_holds_what_the_separate_searches_give(states):
         assert T.opponent_reach(state, table) == T.attacker_reach(state)
         assert T.self_reach(state, table) == T.keeper_self_min(state)
         assert table[0][T.N_ROWS] == T.UNKNOWN  # the reach alone searches no further
+        out, n_cut = _search(state, K, True, 52.5, T.attacker_reach(state))
+        n = T.candidates(state, table)  # goes on with the reach's search
+        assert n == n_cut and np.array_equal(table[1][:n], out[:n])
         table = T.new_table()
         n = T.candidates(state, table)  # candidates first: the reach from their first row
         assert table[0][T.SELF_MIN] == T.keeper_self_min(state)
-        out, n_cut = _search(state, K, True, 52.5, T.attacker_reach(state))
         assert n == n_cut and np.array_equal(table[1][:n], out[:n])
         assert T.candidates(state, table) == n  # computed once

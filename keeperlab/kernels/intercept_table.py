@@ -13,10 +13,12 @@ what the separate searches would return, bit for bit:
   candidate of SelfInterceptV13 (:func:`.self_intercept.self_reach_cycle`);
 - ``opp_min``: the attacker's reach as the keeper predicts it (``PlayerIntercept``);
 - the candidates of SelfInterceptV13 as far as Body_Intercept2009 can use them with that
-  ``opp_min`` (:func:`.self_intercept.unused_from`); their first row is ``self_min``'s.
+  ``opp_min`` (:func:`.self_intercept.unused_from`); their first row is ``self_min``'s, and
+  a search made for ``self_min`` alone is gone on with (:func:`.self_intercept.resume_intercept`).
 
-A table is a tuple ``(counts, rows)``: int64[3] (self_min, opp_min, candidate rows; -1 until
-computed) and float64[MAX_CANDIDATES, N_FIELDS] (:mod:`.self_intercept`'s candidate rows).
+A table is a tuple ``(counts, rows)``: int64[4] (self_min, opp_min, candidate rows, rows of
+a first-candidate search; -1 until computed) and float64[MAX_CANDIDATES, N_FIELDS]
+(:mod:`.self_intercept`'s candidate rows).
 """
 
 import numpy as np
@@ -29,19 +31,21 @@ from .self_intercept import (
     MAX_CANDIDATES,
     N_FIELDS,
     in_kickable_area,
+    resume_intercept,
     self_intercept,
     self_reach_cycle,
 )
 from .state import ATTACKER, KEEPER
 
-SELF_MIN, OPP_MIN, N_ROWS = 0, 1, 2  # slots of a table's counts
+SELF_MIN, OPP_MIN, N_ROWS, N_FIRST = 0, 1, 2, 3  # slots of a table's counts (N_FIRST: the
+# rows of a search for the first candidate alone)
 UNKNOWN = -1
 
 
 @kernel
 def new_table():
     """An empty table for one decision."""
-    return np.full(3, UNKNOWN, np.int64), np.empty((MAX_CANDIDATES, N_FIELDS))
+    return np.full(4, UNKNOWN, np.int64), np.empty((MAX_CANDIDATES, N_FIELDS))
 
 
 @kernel
@@ -67,23 +71,34 @@ def opponent_reach(state, table):
 
 @kernel
 def self_reach(state, table):
-    """The keeper's reach cycle, from ``table`` (its candidates' first row when they are
-    there, else a search for the first candidate alone)."""
-    counts = table[0]
+    """The keeper's reach cycle (``InterceptTable::selfReachCycle``: 0 for a kickable ball,
+    else the first candidate's cycle), from ``table``: its candidates' first row when they
+    are there, else a search for the first candidate, kept for :func:`candidates` to go on
+    with."""
+    counts, rows = table
     if counts[SELF_MIN] == UNKNOWN:
-        counts[SELF_MIN] = keeper_self_min(state)
+        if in_kickable_area(state, KEEPER):
+            counts[SELF_MIN] = 0
+        else:
+            counts[N_FIRST] = self_intercept(state, KEEPER, True, PITCH_HALF_LENGTH, rows, True)
+            counts[SELF_MIN] = int(rows[0, I_CYCLE])
     return counts[SELF_MIN]
 
 
 @kernel
 def candidates(state, table):
     """The keeper's interception candidates as Body_Intercept2009 reads them with the
-    attacker's reach: the number of rows of ``table[1]`` that hold them."""
+    attacker's reach: the number of rows of ``table[1]`` that hold them (a search for the
+    reach alone is gone on with, not repeated)."""
     counts, rows = table
     if counts[N_ROWS] == UNKNOWN:
-        counts[N_ROWS] = self_intercept(state, KEEPER, True, PITCH_HALF_LENGTH, rows, False,
-                                        opponent_reach(state, table))
-        if counts[SELF_MIN] == UNKNOWN:
-            # selfReachCycle: 0 for a kickable ball, else the first candidate's cycle
-            counts[SELF_MIN] = 0 if in_kickable_area(state, KEEPER) else int(rows[0, I_CYCLE])
+        opp_min = opponent_reach(state, table)
+        if counts[N_FIRST] != UNKNOWN:
+            counts[N_ROWS] = resume_intercept(state, KEEPER, True, PITCH_HALF_LENGTH, rows,
+                                              counts[N_FIRST], opp_min)
+        else:
+            counts[N_ROWS] = self_intercept(state, KEEPER, True, PITCH_HALF_LENGTH, rows,
+                                            False, opp_min)
+            if counts[SELF_MIN] == UNKNOWN:
+                counts[SELF_MIN] = 0 if in_kickable_area(state, KEEPER) else int(rows[0, I_CYCLE])
     return counts[N_ROWS]

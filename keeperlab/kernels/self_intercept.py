@@ -368,7 +368,6 @@ def self_intercept(state, p, goalie, toward_goal, out, first_only=False, opp_min
     px, py = state[p + PX], state[p + PY]
     pvx, pvy = state[p + PVX], state[p + PVY]
     body = state[p + BODY]
-    speed = math.hypot(pvx, pvy)
     ball_speed = math.hypot(state[BVX], state[BVY])
     # one cycle
     bx = state[BX] + state[BVX]
@@ -384,10 +383,32 @@ def self_intercept(state, p, goalie, toward_goal, out, first_only=False, opp_min
             n = _one_dash(state, p, control, bx, by, out, n)
     if first_only and n > 0:
         return n
-    # more cycles
+    return _more_cycles(state, p, goalie, toward_goal, out, n, 2, 0, first_only, opp_min)
+
+
+@kernel
+def resume_intercept(state, p, goalie, toward_goal, out, n, opp_min):
+    """Go on with a ``first_only`` search whose ``n`` rows are in ``out``: the rows, and the
+    count, of the search :func:`self_intercept` makes without ``first_only``."""
+    if out[n - 1, I_FINAL] > 0.0:
+        return n  # nothing within reach: the whole search ends the same way
+    last = int(out[n - 1, I_CYCLE])
+    if last == 1:  # found in the one-cycle step: the cycles from 2 are still to search
+        return _more_cycles(state, p, goalie, toward_goal, out, n, 2, 0, False, opp_min)
+    return _more_cycles(state, p, goalie, toward_goal, out, n, last + 1, last, False, opp_min)
+
+
+@kernel
+def _more_cycles(state, p, goalie, toward_goal, out, n, start, first, first_only, opp_min):
+    """:func:`self_intercept`'s search from cycle ``start`` on, ``n`` rows found so far and
+    ``first`` the cycle of the first found after the one-cycle step (0: none yet); then the
+    ball's rest point if nothing was found. Returns the row count."""
+    px, py = state[p + PX], state[p + PY]
+    pvx, pvy = state[p + PVX], state[p + PVY]
+    body = state[p + BODY]
+    speed = math.hypot(pvx, pvy)
     body_x, body_y = unit_deg(body)  # the dash direction of candidates that do not turn
-    first = 0
-    for cycle in range(2, MAX_CYCLE + 1):
+    for cycle in range(start, MAX_CYCLE + 1):
         if first > 0 and cycle > first + SEARCH_AFTER_FIRST:
             break
         if n > 0 and unused_from(cycle, goalie, opp_min):
