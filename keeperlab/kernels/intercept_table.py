@@ -27,10 +27,10 @@ from ..constants import PITCH_HALF_LENGTH
 from .intercept import player_reach_cycle
 from .jit import kernel
 from .self_intercept import (
-    I_CYCLE,
     MAX_CANDIDATES,
     N_FIELDS,
     in_kickable_area,
+    reach_from,
     resume_intercept,
     self_intercept,
     self_reach_cycle,
@@ -77,11 +77,9 @@ def self_reach(state, table):
     with."""
     counts, rows = table
     if counts[SELF_MIN] == UNKNOWN:
-        if in_kickable_area(state, KEEPER):
-            counts[SELF_MIN] = 0
-        else:
+        if not in_kickable_area(state, KEEPER):
             counts[N_FIRST] = self_intercept(state, KEEPER, True, PITCH_HALF_LENGTH, rows, True)
-            counts[SELF_MIN] = int(rows[0, I_CYCLE])
+        counts[SELF_MIN] = reach_from(state, KEEPER, rows)
     return counts[SELF_MIN]
 
 
@@ -100,5 +98,5 @@ def candidates(state, table):
             counts[N_ROWS] = self_intercept(state, KEEPER, True, PITCH_HALF_LENGTH, rows,
                                             False, opp_min)
             if counts[SELF_MIN] == UNKNOWN:
-                counts[SELF_MIN] = 0 if in_kickable_area(state, KEEPER) else int(rows[0, I_CYCLE])
+                counts[SELF_MIN] = reach_from(state, KEEPER, rows)
     return counts[N_ROWS]

@@ -520,13 +520,21 @@ def in_kickable_area(state, p):
 
 
 @kernel
-def self_reach_cycle(state, p, goalie, toward_goal):
-    """``InterceptTable::selfReachCycle``: the first candidate's cycle (0 when kickable)."""
+def reach_from(state, p, out):
+    """``InterceptTable::selfReachCycle`` from the candidate rows ``out`` of a search: 0 when
+    the ball is kickable (``out`` is not read), else the first candidate's cycle."""
     if in_kickable_area(state, p):
         return 0
-    out = np.empty((2, N_FIELDS))
-    self_intercept(state, p, goalie, toward_goal, out, True)
     return int(out[0, I_CYCLE])
+
+
+@kernel
+def self_reach_cycle(state, p, goalie, toward_goal):
+    """``InterceptTable::selfReachCycle``: the first candidate's cycle (0 when kickable)."""
+    out = np.empty((2, N_FIELDS))
+    if not in_kickable_area(state, p):
+        self_intercept(state, p, goalie, toward_goal, out, True)
+    return reach_from(state, p, out)
 
 
 @kernel
