@@ -13,6 +13,15 @@ cache whose locator points there, as ``Dispatcher.enable_caching`` would with nu
 locators. Importing keeperlab changes no numba setting. This leans on ``numba.core.caching``
 (``FunctionCache``, ``_CacheLocator``, ``_SourceFileBackedLocatorMixin``), unchanged from
 numba 0.59 to 0.68; ``tests/test_process_state.py`` checks where the cache goes.
+
+A kernel is compiled once per argument *type*, never once per constant value. numba types a
+constant argument in a call from compiled code (``f(state, True)``, ``f(x, 2)``) as a
+literal, and a dispatcher compiles a new overload, with its whole call tree, for every
+literal it meets: the keeper's behaviour constants compiled ``step_cycle`` and three levels
+below it twice, the goalie flag every interception search twice or more (312 overloads, 261
+types). :class:`_Kernel` drops the literal before it looks the overload up; no kernel needs
+a constant argument to type (none indexes a tuple or sizes a type with one), and the golden
+fingerprint says the results are the same.
 """
 
 import hashlib
@@ -20,7 +29,8 @@ import os
 from pathlib import Path
 
 import numba
-from numba.core import caching
+from numba.core import caching, types
+from numba.core.registry import CPUDispatcher
 
 _PACKAGE = Path(__file__).resolve().parent.parent
 
@@ -67,8 +77,21 @@ class _KernelCache(caching.FunctionCache):
     _impl_class = _KernelCacheImpl
 
 
+class _Kernel(CPUDispatcher):
+    """numba's CPU dispatcher, typing every call from compiled code by its arguments' types
+    (a literal argument as its type: ``Literal[int](2)`` as ``int64``)."""
+
+    def get_call_template(self, args, kws):
+        args = tuple(types.unliteral(a) for a in args)
+        kws = {name: types.unliteral(t) for name, t in kws.items()}
+        return super().get_call_template(args, kws)
+
+
 def kernel(function):
-    """``numba.njit(function)``, cached in :data:`CACHE_DIR`."""
-    dispatcher = numba.njit(function)
+    """``numba.njit(function)`` compiled per argument type (:class:`_Kernel`) and cached in
+    :data:`CACHE_DIR`; ``function`` itself under ``NUMBA_DISABLE_JIT``."""
+    if numba.config.DISABLE_JIT:
+        return function
+    dispatcher = _Kernel(py_func=function, locals={}, targetoptions={"nopython": True})
     dispatcher._cache = _KernelCache(function)  # what Dispatcher.enable_caching does
     return dispatcher
