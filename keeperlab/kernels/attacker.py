@@ -81,6 +81,7 @@ from .skills import (
     turn_moment_for,
     turn_to_point,
 )
+from .sorting import stable_argsort
 from .state import (
     AK_BODY_COUNT,
     AK_GHOST,
@@ -397,7 +398,7 @@ def best_shot(state, p):
         one_kick = 50.0  # an upper bound: whether one kick suffices needs the speed search
         bounds[i] = max((201.0 + one_kick) * _goalie_rate(delta, 1.0),
                         (101.0 + one_kick) * _goalie_rate(delta, 10.0)) * _y_rate(length, ty)
-    order = np.argsort(-bounds, kind="mergesort")
+    order = stable_argsort(-bounds)
     best = NOT_FOUND
     best_i = SHOOT_TARGETS
     best_tx = 0.0
@@ -812,7 +813,7 @@ def self_passes(state, p, cache, out, n):
 def _sorted_by_goal_distance(out, start, stop):
     """Indices of the rows start..stop-1 by the target's distance to the goal (the
     generators' order, stable)."""
-    return start + np.argsort(out[start:stop, C_GOAL], kind="mergesort")
+    return start + stable_argsort(out[start:stop, C_GOAL])
 
 
 @kernel
