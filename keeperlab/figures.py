@@ -13,7 +13,6 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import seaborn as sns
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import FancyBboxPatch, Rectangle
@@ -50,6 +49,8 @@ def new_figure(figsize, dpi=None, **subplots):
 
 def success_boxplot(table, strategies, title):
     """Figs 10 and 12: successes per experiment of each strategy, box plot and points."""
+    import seaborn as sns  # here, not at the top: importing it takes about a second
+
     data = table[table.strategy.isin(strategies)].copy()
     data["strategy"] = pd.Categorical(data.strategy.map(STRATEGY_LABELS),
                                       [STRATEGY_LABELS[s] for s in strategies])
