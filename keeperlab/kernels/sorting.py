@@ -1,9 +1,10 @@
 """A stable index sort for the kernels.
 
 ``np.argsort(keys, kind="mergesort")`` compiled by numba brings numba's generic sort module
-with it: about 3 s of compile per key layout, for sorts of 25 shoot targets and a few
-hundred chain candidates. :func:`stable_argsort` is the same order (ascending, ties in index
-order; the keys are finite) from a bottom-up merge sort of a dozen lines.
+with it, compiled once per key layout: about 2 s of ``run_trials``' cold compile (measured),
+for sorts of 25 shoot targets and a few hundred chain candidates. :func:`stable_argsort` is
+the same order (ascending, ties in index order; the keys are finite) from a bottom-up merge
+sort of a dozen lines.
 """
 
 import numpy as np
