@@ -143,7 +143,7 @@ class GoalkeeperEnv(gymnasium.Env):
             if self.rules.perception == "quantised":
                 state = np.empty_like(self._state)
                 perceive(self._state, S.KEEPER, state)
-            elif self.rules.perception == "world":
+            elif self.rules.perception in ("world", "librcsc"):
                 state = np.empty_like(self._state)
                 believed_state(self._state, state)
             return hfo_defense_features(state)

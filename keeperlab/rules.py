@@ -31,15 +31,17 @@ class TrialRules:
         noise: rcssserver's actuator and movement noise; False is HFO ``--deterministic``.
         carry_body_angle: players keep their body angle across trials as the server's
             ``place()`` does (True); False resets them to their connection angles each trial.
-        perception: what the agents decide on. "world" (the default): the keeper on its
-            world model (:mod:`keeperlab.kernels.world_model`: rcssserver's see timing,
-            view cone and neck, quantised sightings, prediction in between, ghosts), the
-            attacker on its own belief of the ball and the keeper's true state;
-            "librcsc": as "world", and the attacker on its own belief of the keeper too,
-            through its view and neck as librcsc and Agent2D have them
-            (:mod:`keeperlab.kernels.attacker_view`; experimental, not yet the default);
-            "quantised": both see the ball and the other player every cycle, quantised
-            (:mod:`keeperlab.kernels.perception`); "full": both on the true state.
+        perception: what the agents decide on. "librcsc" (the default): each agent on its
+            own world model, as the real ones decide (HFO runs its server without
+            fullstate): the keeper on its belief of the ball and the attacker
+            (:mod:`keeperlab.kernels.world_model`: rcssserver's see timing, view cone and
+            neck, quantised sightings, prediction in between, ghosts), the attacker on its
+            belief of the ball and of the keeper, through its view and neck as librcsc and
+            Agent2D have them (:mod:`keeperlab.kernels.attacker_view`); "world": as
+            "librcsc" but the attacker decides on the keeper's true state (cheaper; the
+            default before 2026-12-19, docs/modelling.md); "quantised": both see the ball
+            and the other player every cycle, quantised (:mod:`keeperlab.kernels.perception`);
+            "full": both on the true state.
         agent_start_noops: cycles at the start of a trial in which a keeper played through
             HFO's agent interface (MOVE, INTERCEPT, random, Sarsa; not the Agent2D goalie)
             sends no command: ``HFOEnvironment::step`` takes three NOOP steps after every
@@ -61,7 +63,7 @@ class TrialRules:
     trial_time: int = 1000
     noise: bool = True
     carry_body_angle: bool = True
-    perception: str = "world"
+    perception: str = "librcsc"
     agent_start_noops: int = 2
     opponent_control: bool = True
 

@@ -12,7 +12,8 @@ the measurement.
 - :func:`kicks`, :func:`behaviour_table`, :func:`capture_table`: what happens in a trial:
   shots (a kick after which the ball heads into the goal mouth at >= 1.5 m/cycle), their
   cycle, distance, speed and angle to the keeper, kicks per trial, the keeper's distance from
-  its goal line when a shot leaves, where and how captures happen.
+  its goal line when a shot leaves, where and how captures happen; :func:`catch_table`: the
+  Agent2D goalie's catches and how many of them stop the ball.
 - :func:`duels`, :func:`play_out`, :func:`duel_table`: the keeper's duel with the attacker,
   and the simulator playing out the real server's own duel states, which separates a gap in
   how a duel is reached from a gap in how it is played.
@@ -37,6 +38,8 @@ from .constants import (
     BALL_SIZE,
     BALL_SPEED_MAX,
     CATCH_BAN_CYCLE,
+    CATCHABLE_AREA_L,
+    CATCHABLE_AREA_W,
     GOAL_HALF_WIDTH,
     GOAL_POST_X,
     GOAL_POST_Y,
@@ -229,6 +232,40 @@ def capture_table(traces, outcomes):
     return pd.DataFrame(rows)
 
 
+def catch_table(traces, outcomes):
+    """The goalie's catches (only the Agent2D goalie catches; HFO's keeper actions never do),
+    per system and keeper (``outcomes`` as for :func:`capture_table`): catch commands sent
+    before a trial's last cycle, per 100 trials; the share of them with the ball inside the
+    catchable rectangle at that cycle (the true state, the commanded direction); of those,
+    the share after which the trial ends captured the next cycle (the caught ball stopped
+    beside the goalie, docs/modelling.md, *Server*)."""
+    rows = []
+    for key, trace in traces.items():
+        keys = _trial_keys(trace)
+        groups = trace.groupby(keys, sort=False)
+        last = (groups.t.transform("max") == trace.t).to_numpy()
+        following = groups.shift(-1)
+        sent = ((trace.keeper_command == "catch").to_numpy()) & ~last
+        now, after = trace[sent], following[sent]
+        angle = np.radians(now.keeper_body + now.keeper_arg1.astype(float))
+        dx, dy = now.ball_x - now.keeper_x, now.ball_y - now.keeper_y
+        along = dx * np.cos(angle) + dy * np.sin(angle)
+        across = -dx * np.sin(angle) + dy * np.cos(angle)
+        inside = ((along >= 0.0) & (along <= CATCHABLE_AREA_L)
+                  & (across.abs() <= 0.5 * CATCHABLE_AREA_W)).to_numpy()
+        ends = now[keys].merge(outcomes[key], on=keys, how="left").outcome.to_numpy()
+        next_last = (after.t.to_numpy() == groups.t.transform("max")[sent].to_numpy())
+        captured = next_last & (ends == "CAPTURED_BY_DEFENSE")
+        n = groups.ngroups
+        rows.append({"system": key[0], "keeper": key[1], "trials": n,
+                     "catches per 100 trials": 100 * int(sent.sum()) / n,
+                     "ball in the rectangle %": 100 * float(inside.mean()) if sent.any()
+                     else math.nan,
+                     "of those, captured next cycle %": 100 * float(captured[inside].mean())
+                     if inside.any() else math.nan})
+    return pd.DataFrame(rows)
+
+
 DUEL_DISTANCE = 3.0  # m: the keeper this close to a ball the attacker can kick starts a duel
 DUEL_REPEATS = 40  # times the simulator plays out each real duel state
 
@@ -246,7 +283,9 @@ def duels(trace):
 def play_out(rows, keeper, rules=None, repeats=DUEL_REPEATS, seed=0):
     """The simulator's outcome shares from recorded rows: each row's state (both players
     believing it, the attacker holding the ball) played to the trial's end ``repeats``
-    times with ``keeper``. Returns a Series of shares (%) by outcome name."""
+    times with ``keeper``. A trace does not hold the attacker's belief of the keeper, which
+    the "librcsc" perception keeps: it starts as seen in that row. Returns a Series of
+    shares (%) by outcome name."""
     from .kernels.referee import OUTCOME_NAMES
     from .kernels.replay import play_out as play
     from .rules import TrialRules
@@ -296,12 +335,24 @@ _BLOCKS = (("attacker", layout.ATTACKER), ("keeper", layout.KEEPER))
 
 def _countdown(trace, prefix, command, cycles):
     """Cycles left of the freeze (after a tackle) or ban (after a catch) a player's last such
-    command left at each row: ``cycles`` - cycles since it, down to 0, within a trial."""
+    command left at each row: ``cycles`` - cycles since it, down to 0, within a trial. A
+    command sent while the freeze or ban still runs does not restart it: the server refuses
+    a frozen player's commands (``M_command_done``, player.cpp:1863, 2546-2560) and a catch in
+    the ban (player.cpp:1339)."""
     keys = _trial_keys(trace)
-    last = trace.t.where(trace[f"{prefix}_command"] == command)
-    last = last.groupby([trace[k] for k in keys]).shift(1)  # a command acts from the next row
-    last = last.groupby([trace[k] for k in keys]).ffill()
-    return np.clip(cycles - (trace.t - last).fillna(np.inf).to_numpy(), 0, None)
+    sent = (trace[f"{prefix}_command"] == command).to_numpy()
+    trial = trace[keys].astype(str).agg("/".join, axis=1).to_numpy() if len(keys) > 1 \
+        else trace[keys[0]].to_numpy()
+    t = trace.t.to_numpy()
+    left = np.zeros(len(trace))
+    last = -np.inf
+    for i in range(len(trace)):
+        if i == 0 or trial[i] != trial[i - 1]:
+            last = -np.inf
+        left[i] = max(0.0, cycles - (t[i] - last))
+        if sent[i] and left[i] == 0.0:
+            last = t[i]
+    return left
 
 
 def trace_states(trace):
@@ -358,7 +409,7 @@ def one_step(trace):
     for that step: the velocity noise radius (ball_rand or player_rand times the speed after
     the acceleration, plus the kick noise radius for a kicked ball) and, for a turn of at least
     ``MIN_TURN``, 10 % of the turn. Steps where a catch, a tackle, a collision (predicted or
-    recorded), a goal post (the ball within ``POST_MARGIN``) or the end of the trial
+    recorded), a goal post (the ball or a player within ``POST_MARGIN`` of one) or the trial's end
     intervenes are flagged ``special`` and reported apart:
     their outcome is not a matter of the noise bound."""
     from .kernels.replay import physics_steps
@@ -380,9 +431,11 @@ def one_step(trace):
                | now.keeper_command.isin(["catch", "tackle"]))
     near_post = np.zeros(len(now), dtype=bool)
     for side in (-1.0, 1.0):
-        for x, y in ((now.ball_x, now.ball_y), (after.ball_x, after.ball_y)):
-            near_post |= (np.hypot(x - GOAL_POST_X, y - side * GOAL_POST_Y)
-                          < POST_MARGIN).to_numpy()
+        for frame in (now, after):
+            for name in ("ball", "attacker", "keeper"):
+                near_post |= (np.hypot(frame[f"{name}_x"] - GOAL_POST_X,
+                                       frame[f"{name}_y"] - side * GOAL_POST_Y)
+                              < POST_MARGIN).to_numpy()
     out["special"] = (special | collided | overlap | near_post).to_numpy()
     objects = (("ball", layout.BX, layout.BVX, layout.BAX, BALL_RAND, BALL_SPEED_MAX),
                ("attacker", layout.ATTACKER + layout.PX, layout.ATTACKER + layout.PVX,
@@ -559,8 +612,8 @@ def run(reference=None, trials=1500, seed=0, rules=None, keepers=KEEPERS):
                                           np.random.SeedSequence(seed, spawn_key=(k,)), rules)
         all_trials.append(sim_trials.assign(system="simulator", keeper=keeper)[
             ["system", "keeper", "outcome", "cycles"]])
-        real_trace = data.traces(f"{keeper}-recorded", reference)
-        recorded = data.keeper_trials(keeper, reference, series=f"{keeper}-recorded")
+        real_trace = data.recorded_traces(keeper, reference)
+        recorded = data.recorded_trials(keeper, reference)
         traces[("real", keeper)] = real_trace
         traces[("simulator", keeper)] = sim_trace
         outcomes[("real", keeper)] = recorded[["seed", "trial", "outcome"]]
@@ -578,6 +631,8 @@ def run(reference=None, trials=1500, seed=0, rules=None, keepers=KEEPERS):
     return {"trials": trials_frame, "outcomes": outcome_table(trials_frame),
             "tests": rate_tests(trials_frame), "behaviour": behaviour_table(traces),
             "captures": capture_table(traces, outcomes),
+            "catches": catch_table({k: v for k, v in traces.items() if k[1] == "agent2d"},
+                                   outcomes),
             "duels": duel_table(traces, outcomes, rules), "steps": steps,
             "residuals": residuals, "attacker": attacker, "keeper": keeper_rows,
             "attacker_summary": agreement_summary(attacker, ["kickable"]),
@@ -648,7 +703,10 @@ def report_markdown(result, provenance, blocks, figures="figures"):
         f"![{FIGURES['validation-rates']}]({figures}/validation-rates.png)", "",
         f"![{FIGURES['validation-lengths']}]({figures}/validation-lengths.png)", "",
         "## Behaviour in the traces", "",
-        "From the recorded series (250 real trials per keeper; every simulated trial). A "
+        "From the recorded series (real trials per keeper: "
+        + ", ".join(f"{r.keeper} {r.trials:,}" for r in result["behaviour"][
+            result["behaviour"].system == "real"].itertuples())
+        + "; every simulated trial). A "
         "*shot* is an attacker kick after which the ball heads between the posts (0.5 m "
         "margin) at 1.5 m/cycle or more; the medians are over each trial's first shot.", "",
         _table(result["behaviour"]),
@@ -656,6 +714,12 @@ def report_markdown(result, provenance, blocks, figures="figures"):
         "= a shot in the last 15 cycles; *from the attacker* = the attacker within 2 m of the "
         "ball; otherwise a *loose ball*.", "",
         _table(result["captures"]),
+        "The Agent2D goalie's catches, sent before a trial's last cycle: how often, how many "
+        "had the ball in the catchable rectangle (the true state, the commanded direction), "
+        "and how many of those ended the trial captured the next cycle. A caught ball keeps "
+        "its velocity in HFO unless the collision pass the catch runs finds it overlapping "
+        "the goalie, which the server's rounding decides (docs/modelling.md, *Server*).", "",
+        _table(result["catches"]),
         f"The duel: a trial's first cycle with the ball kickable for the attacker and the "
         f"keeper within {DUEL_DISTANCE:g} m of it. The last column plays each of the real "
         f"server's duel states to the trial's end {DUEL_REPEATS} times in the simulator (both "
@@ -670,7 +734,8 @@ def report_markdown(result, provenance, blocks, figures="figures"):
         "player_rand 0.1 times the speed, plus the kick noise for a kicked ball), so a "
         "faithful physics leaves residual / bound uniform on [0, 1]: median 0.5, never above 1 "
         "(up to the log's rounding to 0.1 mm). Steps with a catch, a tackle, a collision or "
-        "the ball near a post are left out. The simulator's own traces (noise on) are the "
+        "the ball or a player near a post are left out. The simulator's own traces (noise "
+        "on) are the "
         "check of the method.", "",
         _table(result["residuals"], 3),
         f"![{FIGURES['validation-residuals']}]({figures}/validation-residuals.png)", "",

@@ -12,7 +12,9 @@ Body_HoldBall's keep-point terms, then the attacker-view slots, whose trace hash
 nothing else, then librcsc's kickable-opponent effect, the keeper's View_Tactical with
 librcsc's see synchronisation and its existKickableOpponent test, each of which changed the
 "world" perception's trials and the Sarsa runs and left the "quantised" and "full" ones as
-they were but for the trace hashes of the new world-model slots); ``tests/test_golden.py``
+they were but for the trace hashes of the new world-model slots; then rcssserver's catch
+arithmetic, which changed the Agent2D goalie's trials, when the "librcsc" perception joined
+the fingerprint as the new default); ``tests/test_golden.py``
 compares the current code against it.
 
     python tests/golden.py    # rewrite tests/data/golden_decisions.json (only on purpose)
@@ -30,7 +32,7 @@ from keeperlab.sarsa import SarsaKeeper, SarsaParams
 from keeperlab.simulator import KEEPERS, generators
 
 PATH = Path(__file__).parent / "data" / "golden_decisions.json"
-PERCEPTIONS = ("world", "quantised", "full")
+PERCEPTIONS = ("librcsc", "world", "quantised", "full")
 SEEDS = (0, 1)
 EPISODES = 25
 TRACE_EPISODES = 4

@@ -129,6 +129,38 @@ def test_catch_inside_and_outside_the_area():
     assert not physics.catch(far, K, 0.0)
 
 
+def _server_catch_collides(ball, keeper):
+    """rcssserver's arithmetic for a caught ball, written out independently: the goalie moved
+    by the offset shortened by the radii (player.cpp:1468-1475), then the collision test
+    distance2 < pow(0.385, 2) (stadium.cpp:1742-1745)."""
+    nx, ny = ball[0] - keeper[0], ball[1] - keeper[1]
+    r = math.sqrt(nx * nx + ny * ny)
+    f = (r - (C.BALL_SIZE + C.PLAYER_SIZE)) / max(r, 1e-10)
+    ex, ey = ball[0] - (keeper[0] + nx * f), ball[1] - (keeper[1] + ny * f)
+    return ex * ex + ey * ey < (C.BALL_SIZE + C.PLAYER_SIZE) ** 2
+
+
+def test_a_caught_ball_stops_exactly_when_the_servers_rounding_says_it_overlaps():
+    rng = np.random.default_rng(7)
+    stopped = 0
+    trials = 2000
+    for _ in range(trials):
+        kx, ky, body = rng.uniform(44.0, 52.0), rng.uniform(-8.0, 8.0), rng.uniform(-180, 180)
+        d, off = rng.uniform(0.5, 1.15), rng.uniform(-20.0, 20.0)
+        a = math.radians(body + off)
+        ball = (kx + d * math.cos(a), ky + d * math.sin(a))
+        state = make_state(ball=ball, ball_vel=(1.8, -0.4), keeper=(kx, ky, body))
+        state[A + S.PX], state[A + S.PY] = 30.0, 30.0
+        assert physics.catch(state, K, off)
+        collided = _server_catch_collides(ball, (kx, ky))
+        expected = (-0.18, 0.04) if collided else (1.8, -0.4)
+        assert (state[S.BVX], state[S.BVY]) == pytest.approx(expected, abs=1e-12)
+        assert state[K + S.PVX] == state[K + S.PVY] == 0.0
+        stopped += collided
+    # the goalie lands at touching distance up to the last bit: about half the balls stop
+    assert 0.4 < stopped / trials < 0.6
+
+
 def test_catch_ban_refuses_a_second_attempt():
     state = make_state(ball=(50.0, 0.0), keeper=(52.5, 0.0, 180.0))
     assert not physics.catch(state, K, 0.0)

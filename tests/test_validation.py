@@ -100,17 +100,39 @@ def test_a_shot_is_a_fast_kick_toward_the_mouth():
     assert kicks.angle_to_keeper.iloc[0] == pytest.approx(math.degrees(math.atan2(1, 10)))
 
 
+def test_catches_count_those_before_the_last_cycle_and_those_that_stop_the_ball():
+    # keeper at (50, 0) facing -x; the ball 1.1 m in front: inside the rectangle for a catch
+    # straight ahead, outside for one 90 deg off
+    ahead = dict(keeper_x=50.0, keeper_y=0.0, keeper_body=180.0, ball_x=48.9, ball_y=0.0,
+                 keeper_command="catch", keeper_arg1=0.0)
+    trace = pd.DataFrame([
+        _row(trial=1, t=0, **ahead), _row(trial=1, t=1, ball_x=49.4, keeper_x=49.6),
+        _row(trial=2, t=0, **{**ahead, "keeper_arg1": 90.0}), _row(trial=2, t=1, ball_x=51.0),
+        _row(trial=2, t=2, ball_x=53.0, keeper_command=""),
+        _row(trial=3, t=0, **ahead)])  # a catch in the last cycle: not counted
+    outcomes = pd.DataFrame({"trial": [1, 2, 3],
+                             "outcome": ["CAPTURED_BY_DEFENSE", "GOAL", "CAPTURED_BY_DEFENSE"]})
+    row = v.catch_table({("real", "agent2d"): trace}, {("real", "agent2d"): outcomes}).iloc[0]
+    assert row["catches per 100 trials"] == pytest.approx(200 / 3)
+    assert row["ball in the rectangle %"] == pytest.approx(50.0)
+    assert row["of those, captured next cycle %"] == pytest.approx(100.0)
+
+
 def test_duel_states_played_out_give_the_simulators_own_rates():
     # a duel state rebuilt from a trace's row and played on must behave as the trial did:
-    # missing state (the attacker's belief, the holder) once showed as 7 % goals against 29 %
-    trace, trials = v.simulated("intercept", 300, 5)
+    # missing state (the attacker's belief, the holder) once showed as 7 % goals against 29 %.
+    # Under the "world" perception, where a trace row holds all the state the agents decide
+    # on; under "librcsc" the attacker's belief of the keeper is not in a trace (play_out
+    # starts it as seen this cycle)
+    world = TrialRules(perception="world")
+    trace, trials = v.simulated("intercept", 300, 5, world)
     first = v.duels(trace).merge(trials[["trial", "outcome"]], on="trial")
     assert len(first) > 200
     attacker = np.hypot(first.ball_x - first.attacker_x, first.ball_y - first.attacker_y)
     keeper = np.hypot(first.ball_x - first.keeper_x, first.ball_y - first.keeper_y)
     assert (attacker <= 1.085).all() and (keeper < v.DUEL_DISTANCE).all()
-    played = v.play_out(first, "intercept", repeats=4, seed=1)
+    played = v.play_out(first, "intercept", world, repeats=4, seed=1)
     assert played.sum() == pytest.approx(100.0)
     own = 100.0 * float((first.outcome == "GOAL").mean())
     assert abs(played["GOAL"] - own) < 10.0
-    assert played.equals(v.play_out(first, "intercept", repeats=4, seed=1))
+    assert played.equals(v.play_out(first, "intercept", world, repeats=4, seed=1))

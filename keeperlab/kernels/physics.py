@@ -92,6 +92,8 @@ from .state import (
     STAMINA,
 )
 
+VECTOR_EPS = 1.0e-10  # rcssserver's EPS (utility.h:53), the floor of PVector::normalize's length
+
 
 # --- per-command models ---------------------------------------------------------------------
 @kernel
@@ -203,9 +205,14 @@ def catch(state, p, direction):
     """Goalie catch toward ``direction`` degrees relative to the body (model §1.3).
 
     Refused during the catch ban; every attempt starts a new ban. The ball, rotated into the
-    catch direction, must lie in the catchable rectangle [0, 1.2] x [-0.5, 0.5]. On success the
-    goalie is moved along the goalie-ball line to touching distance, stopped, and turned to face
-    the ball; in HFO mode the ball keeps its velocity. Returns whether the catch succeeded.
+    catch direction, must lie in the catchable rectangle [0, 1.2] x [-0.5, 0.5]. On success
+    (``Player::goalieCatch``, player.cpp:1466-1478) the goalie is moved by the ball's offset
+    shortened by the two radii, stopped, and turned to the ball; then ``Stadium::ballCaught``
+    runs the collision pass at once (stadium.cpp:1979-1990). In HFO mode nothing else happens
+    to the ball (``CatchRef::ballCaught`` returns, referee.cpp:2334-2337): it keeps its
+    velocity unless that pass finds it overlapping the goalie, which, the goalie having been
+    put at exactly touching distance, rounding decides about half the time
+    (:func:`catch_offset`). Returns whether the catch succeeded.
     """
     if state[p + CATCH_BAN] > 0.0:
         return False
@@ -217,14 +224,28 @@ def catch(state, p, direction):
     across = -dx * uy + dy * ux
     if along < 0.0 or along > CATCHABLE_AREA_L or abs(across) > 0.5 * CATCHABLE_AREA_W:
         return False
-    d = math.hypot(dx, dy)
-    if d > 0.0:
-        state[p + PX] = state[BX] - dx / d * BALL_PLAYER_COLLIDE
-        state[p + PY] = state[BY] - dy / d * BALL_PLAYER_COLLIDE
-        state[p + BODY] = direction_deg(dx, dy)
+    mx, my = catch_offset(dx, dy)
+    state[p + PX] += mx
+    state[p + PY] += my
+    if mx != 0.0 or my != 0.0:
+        state[p + BODY] = direction_deg(mx, my)
     state[p + PVX] = 0.0
     state[p + PVY] = 0.0
+    resolve_collisions(state)
     return True
+
+
+@kernel
+def catch_offset(dx, dy):
+    """The catching goalie's move for a ball at offset (dx, dy) from it, in rcssserver's own
+    arithmetic (player.cpp:1468-1475, ``PVector::r`` and ``normalize``, object.h:128-144): the
+    offset's length less ball_size + player_size. The goalie lands at 0.385 m from the ball up
+    to the last bit, and the collision test that follows (``distance2 < pow(0.385, 2)``,
+    stadium.cpp:1742-1745) falls either way by that bit: kept bit for bit here, so that the
+    ball is stopped as often as on the server."""
+    r = math.sqrt(dx * dx + dy * dy)
+    scale = (r - (BALL_SIZE + PLAYER_SIZE)) / max(r, VECTOR_EPS)
+    return dx * scale, dy * scale
 
 
 @kernel
@@ -387,9 +408,10 @@ def _separate(state, ax_i, ay_i, bx_i, by_i, min_distance):
     """Push two overlapping objects apart symmetrically about their midpoint."""
     dx = state[ax_i] - state[bx_i]
     dy = state[ay_i] - state[by_i]
-    d = math.hypot(dx, dy)
-    if d >= min_distance:
+    # rcssserver's test, distance2 < pow(size + size, 2) (stadium.cpp:1742-1745, 1760-1763)
+    if dx * dx + dy * dy >= min_distance * min_distance:
         return False
+    d = math.sqrt(dx * dx + dy * dy)
     if d > 0.0:
         ux = dx / d
         uy = dy / d

@@ -20,6 +20,7 @@
 """
 
 import json
+import re
 from functools import lru_cache
 from pathlib import Path
 
@@ -74,6 +75,27 @@ def traces(series, folder=None):
     for column in text:
         frame[column] = frame[column].fillna("")
     return frame
+
+
+def recorded_series(keeper, folder=None):
+    """The recorded series of a keeper, in order: ``<keeper>-recorded``, then any later ones
+    (``<keeper>-recorded-2``, ...)."""
+    names = [n for n in trials(folder).series.unique()
+             if re.fullmatch(rf"{re.escape(keeper)}-recorded(-\d+)?", n)]
+    return sorted(names, key=lambda n: (len(n), n))
+
+
+def recorded_traces(keeper, folder=None):
+    """Every recorded cycle of a keeper: the traces of all its recorded series (their block
+    seeds differ, so ``seed`` and ``trial`` still name one trial)."""
+    return pd.concat([traces(n, folder) for n in recorded_series(keeper, folder)],
+                     ignore_index=True)
+
+
+def recorded_trials(keeper, folder=None):
+    """The trials of all of a keeper's recorded series."""
+    return pd.concat([keeper_trials(keeper, folder, series=n)
+                      for n in recorded_series(keeper, folder)], ignore_index=True)
 
 
 def provenance(folder=None):
