@@ -47,10 +47,11 @@ FIDELITY = {
     "full state, no agent NOOPs": {"perception": "full", "agent_start_noops": 0},
     "full state": {"perception": "full"},
     "quantised vision": {"perception": "quantised"},
-    "the attacker's view and belief of the keeper": {"perception": "librcsc"},
-    "world model without the kickable-opponent effect": {"opponent_control": False},
-    "keeper world model (default)": {},
+    "the attacker on the keeper's true state": {"perception": "world"},
+    "world models without the kickable-opponent effect": {"opponent_control": False},
+    "both agents' world models (default)": {},
 }
+DEFAULT = "both agents' world models (default)"
 
 
 def fidelity_costs(episodes):
@@ -65,7 +66,7 @@ def fidelity_costs(episodes):
             rules = TrialRules(**options)
             simulate(keeper, episodes=5, seed=0, rules=rules)  # compile / load
             rates[name] = simulate(keeper, episodes=episodes, seed=1, rules=rules).cycles_per_second
-        default = rates["keeper world model (default)"]
+        default = rates[DEFAULT]
         costs[keeper] = {name: {"cycles_per_second": rate, "ratio_to_default": rate / default}
                          for name, rate in rates.items()}
     return costs
