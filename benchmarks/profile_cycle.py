@@ -59,6 +59,42 @@ except ImportError:  # a baseline from before it
     @numba.njit
     def attacker_opponent_control(state, librcsc):
         pass
+try:  # the attacker's view, neck and belief of the keeper (perception "librcsc"), since they exist
+    from keeperlab.kernels.attacker_view import (
+        believed_keeper,
+        look,
+        next_body_after,
+        own_kick,
+        update_attacker_view,
+    )
+    from keeperlab.kernels.params import PERCEPTION, PERCEPTION_LIBRCSC
+    from keeperlab.kernels.world_model import attacker_view_width
+except ImportError:  # a baseline from before them
+    PERCEPTION, PERCEPTION_LIBRCSC = 0, -1.0
+
+    @numba.njit
+    def update_attacker_view(state):
+        pass
+
+    @numba.njit
+    def believed_keeper(state, out):
+        pass
+
+    @numba.njit
+    def own_kick(state, command):
+        pass
+
+    @numba.njit
+    def next_body_after(state, command):
+        return 0.0
+
+    @numba.njit
+    def attacker_view_width(state):
+        return 0
+
+    @numba.njit
+    def look(state, decision, next_body, tactical):
+        pass
 try:  # the keeper's View_Tactical after its decision, since it exists
     from keeperlab.kernels.state import WM_SAW, WM_SEE_MS
     from keeperlab.kernels.view import tactical_view
@@ -105,12 +141,13 @@ A = ATTACKER
 KICKABLE = 1.085
 
 # component codes
-(STEP, PERCEPTION, ATTACKER_ALL, SHOOT, SHOOT_SEARCH, CHAIN, SHORT_DRIBBLES, SELF_PASSES,
+(STEP, PERCEIVE, ATTACKER_ALL, SHOOT, SHOOT_SEARCH, CHAIN, SHORT_DRIBBLES, SELF_PASSES,
  HOLD, ATT_SELF_REACH, ATT_OPP_REACH, ATT_INTERCEPT, KEEPER_ALL, KEEPER_SELF_REACH,
- KEEPER_OPP_REACH, KEEPER_VIEW, PHYSICS, REFEREE, SARSA_FEATURES) = range(19)
+ KEEPER_OPP_REACH, KEEPER_VIEW, PHYSICS, REFEREE, SARSA_FEATURES, ATTACKER_LOOK) = range(20)
 ROWS = (
     (STEP, 0, "whole cycle (step_cycle)"),
-    (PERCEPTION, 0, "perception: both world models"),
+    (PERCEIVE, 0, "perception: both world models"),
+    (ATTACKER_LOOK, 0, "attacker's view and neck after its decision (librcsc)"),
     (ATTACKER_ALL, 0, "attacker decision (attacker_command)"),
     (SHOOT, 1, "shoot: do_shoot (ball kickable, within 30 m)"),
     (SHOOT_SEARCH, 2, "shoot generator (best_shot)"),
@@ -154,19 +191,15 @@ def _perceived(states, rules, behaviours, rng):
     s = np.empty(states.shape[1])
     command = np.zeros(3)
     out = np.empty((ka.MAX_CANDIDATES, 9))
+    decisions = np.zeros(n, dtype=np.int64)
     for i in range(n):
         t = true[i]
-        update_recover_mode(t, ATTACKER)
-        update_recover_mode(t, KEEPER)
-        update_beliefs(t, t[CYCLE], behaviours[i] == kt.BEHAVIOUR_AGENT2D, rng)
-        update_attacker_belief(t, t[CYCLE])
-        keeper_opponent_control(t)
-        attacker_opponent_control(t, False)
-        attacker_believed_state(t, att[i])
-        believed_state(t, kee[i])
+        _perceive(t, rules, behaviours[i], rng, att[i], kee[i])
         if t[AWM_LOST] > 0.0:
             continue
         flags[i, F_DECIDES] = True
+        s[:] = att[i]
+        decisions[i] = ka.attacker_command(s, command)
         s[:] = att[i]
         if _kickable(s):
             flags[i, F_KICKABLE] = True
@@ -179,12 +212,32 @@ def _perceived(states, rules, behaviours, rng):
             self_min = self_reach_cycle(s, A, False, -52.5)
             opp_min = keeper_reach_for_opponent(s)
             flags[i, F_INTERCEPTS] = self_min <= 3 or self_min < opp_min + 3
-    return true, att, kee, flags
+    return true, att, kee, flags, decisions
 
 
 @numba.njit
-def _run(code, states, true, att, kee, flags, commands, behaviours, rules, rng, low, width,
-         offsets, tiles, ranks, radix):
+def _perceive(t, rules, behaviour, rng, att, kee):
+    """This cycle's perception of both agents on ``t`` (as step_cycle has it under the rules'
+    perception) and the states they decide on, into ``att`` and ``kee``."""
+    librcsc = rules[PERCEPTION] == PERCEPTION_LIBRCSC
+    update_recover_mode(t, ATTACKER)
+    update_recover_mode(t, KEEPER)
+    update_beliefs(t, t[CYCLE], behaviour == kt.BEHAVIOUR_AGENT2D, rng)
+    if librcsc:
+        update_attacker_view(t)
+    else:
+        update_attacker_belief(t, t[CYCLE])
+    keeper_opponent_control(t)
+    attacker_opponent_control(t, librcsc)
+    attacker_believed_state(t, att)
+    if librcsc:
+        believed_keeper(t, att)
+    believed_state(t, kee)
+
+
+@numba.njit
+def _run(code, states, true, att, kee, flags, decisions, commands, behaviours, rules, rng, low,
+         width, offsets, tiles, ranks, radix):
     """One loop of component ``code`` over all recorded cycles."""
     n = states.shape[0]
     s = np.empty(states.shape[1])
@@ -206,17 +259,17 @@ def _run(code, states, true, att, kee, flags, commands, behaviours, rules, rng, 
             s[:] = states[i]
             sink += kt.step_cycle(s, rules, behaviours[i], rng, cmds, decisions)
             continue
-        if code == PERCEPTION:
+        if code == PERCEIVE:
             s[:] = states[i]
-            update_recover_mode(s, ATTACKER)
-            update_recover_mode(s, KEEPER)
-            update_beliefs(s, s[CYCLE], behaviours[i] == kt.BEHAVIOUR_AGENT2D, rng)
-            update_attacker_belief(s, s[CYCLE])
-            keeper_opponent_control(s)
-            attacker_opponent_control(s, False)
-            attacker_believed_state(s, seen)
-            believed_state(s, seen)
+            _perceive(s, rules, behaviours[i], rng, seen, seen)
             sink += seen[0]
+            continue
+        if code == ATTACKER_LOOK:
+            if rules[PERCEPTION] == PERCEPTION_LIBRCSC:
+                s[:] = true[i]
+                own_kick(s, commands[i, 0])
+                look(s, decisions[i], next_body_after(s, commands[i, 0]), attacker_view_width(s))
+                sink += s[0]
             continue
         s[:] = att[i]
         if code == ATTACKER_ALL and decides:
@@ -294,7 +347,7 @@ def profile(keeper, episodes=300, seed=1, repeats=3):
     coder = TileCoder.paper()
     low, width, offsets, ranks, radix = coder.arrays()
     args_rng = np.random.default_rng(0)
-    true, att, kee, flags = _perceived(states, rules, behaviours, args_rng)
+    true, att, kee, flags, decisions = _perceived(states, rules, behaviours, args_rng)
     share = flags.mean(axis=0)
     costs = {}
     for code, _, name in ROWS:
@@ -302,8 +355,8 @@ def profile(keeper, episodes=300, seed=1, repeats=3):
         for _ in range(repeats + 1):  # the first loop compiles
             rng = np.random.default_rng(0)
             start = time.perf_counter()
-            _run(code, states, true, att, kee, flags, commands, behaviours, rules, rng, low, width,
-                 offsets, coder.tiles, ranks, radix)
+            _run(code, states, true, att, kee, flags, decisions, commands, behaviours, rules, rng,
+                 low, width, offsets, coder.tiles, ranks, radix)
             best = min(best, time.perf_counter() - start)
         costs[name] = 1e9 * best / len(states)
     calls = {"attacker kickable": share[F_KICKABLE], "shoots": share[F_SHOOTS],
