@@ -14,7 +14,9 @@ librcsc's see synchronisation and its existKickableOpponent test, each of which 
 "world" perception's trials and the Sarsa runs and left the "quantised" and "full" ones as
 they were but for the trace hashes of the new world-model slots; then rcssserver's catch
 arithmetic, which changed the Agent2D goalie's trials, when the "librcsc" perception joined
-the fingerprint as the new default); ``tests/test_golden.py``
+the fingerprint as the new default; then KickTable's score by the last kick's power, its
+kick-miss mark and the last kick aimed from its sub-target, which changed every keeper's
+trials); ``tests/test_golden.py``
 compares the current code against it.
 
     python tests/golden.py    # rewrite tests/data/golden_decisions.json (only on purpose)

@@ -198,17 +198,35 @@ def test_the_kick_table_takes_one_kick_when_it_is_enough():
     # the ball touching the player in front: one kick gives 99.5 % of 2.7, within the
     # threshold, which beats any sequence of more kicks
     state = make_state(ball=(0.4, 0.0), attacker=(0.0, 0.0, 0.0), keeper=(40.0, 0.0, 180.0))
-    _, speed, n, vx, vy = kt.plan_kicks(state, A, 0.0, 2.7, 2.7 * 0.99, 3)
+    _, speed, n, vx, vy = kt.plan_kicks(state, A, 52.5, 0.0, 2.7, 2.7 * 0.99, 3)
     assert n == 1 and 2.7 * 0.99 <= speed < 2.7
 
 
 def test_the_kick_table_brings_a_ball_from_behind_round_first():
     # behind the player one kick gives far less: the table moves the ball in front first
     state = make_state(ball=(-0.9, 0.5), attacker=(0.0, 0.0, 0.0), keeper=(40.0, 0.0, 180.0))
-    one = kt.plan_kicks(state, A, 0.0, 2.7, 2.7 * 0.99, 1)[1]
-    _, speed, n, vx, vy = kt.plan_kicks(state, A, 0.0, 2.7, 2.7 * 0.99, 3)
+    one = kt.plan_kicks(state, A, 52.5, 0.5, 2.7, 2.7 * 0.99, 1)[1]
+    _, speed, n, vx, vy = kt.plan_kicks(state, A, 52.5, 0.5, 2.7, 2.7 * 0.99, 3)
     assert one < 2.0 and n >= 2 and speed == pytest.approx(2.7)
     assert math.hypot(vx - state[S.BVX], vy - state[S.BVY]) <= att.kick_accel_max(state, A) + 1e-9
+
+
+def test_a_sequence_is_scored_by_its_last_kicks_power_and_its_first_kicks_miss_risk():
+    # KickTable::evaluate reads the sequence's power_, which is its last kick's
+    base = kt._score(2.7, 2.7, 2.67, 2, 40.0, 0.0, False)
+    assert kt._score(2.7, 2.7, 2.67, 2, 60.0, 0.0, False) == pytest.approx(base - 10.0)
+    assert kt._score(2.7, 2.7, 2.67, 2, 40.0, 0.0, True) == pytest.approx(base - 30.0)
+    assert kt._score(2.7, 2.7, 2.67, 2, 95.0, 0.0, False) == pytest.approx(base - 27.5 - 75.0)
+
+
+def test_a_hard_first_kick_to_the_outer_ring_may_miss():
+    # outer ring 0.875 m: 1.085 - 0.875 - 0.05 = 0.16 m of room for the noise
+    outer, inner = kt.N_STATES - 1, 0
+    assert kt._DISTANCES[outer] == pytest.approx(0.875) and kt._DISTANCES[inner] == pytest.approx(0.595)
+    # a full-power kick (rates 1.5: kick noise 0.15) plus 1 m/cycle of ball: 0.2 m of noise
+    assert kt._kick_miss(0.0, 1.5, 2.7, 0.027, 1.0, 0.0, outer)
+    assert not kt._kick_miss(0.0, 1.5, 2.7, 0.027, 1.0, 0.0, inner)
+    assert not kt._kick_miss(0.0, 1.0, 0.27, 0.027, 0.2, 0.0, outer)
 
 
 def test_a_keep_point_on_the_goalies_body_line_behind_it_is_marked_down():

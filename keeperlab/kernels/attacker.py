@@ -458,11 +458,10 @@ def do_shoot(state, p, command):
     score, tx, ty, speed, one = best_shot(state, p)
     if score == NOT_FOUND:
         return False
-    angle = direction_deg(tx - state[BX], ty - state[BY])
     if one > ONE_KICK_FRACTION * speed:
-        _, reached, _, vx, vy = plan_kicks(state, p, angle, one, one * ONE_KICK_FRACTION - 1e-4, 1)
+        _, reached, _, vx, vy = plan_kicks(state, p, tx, ty, one, one * ONE_KICK_FRACTION - 1e-4, 1)
     else:
-        _, reached, _, vx, vy = plan_kicks(state, p, angle, speed, speed * ONE_KICK_FRACTION,
+        _, reached, _, vx, vy = plan_kicks(state, p, tx, ty, speed, speed * ONE_KICK_FRACTION,
                                            SMART_KICK_MAX_KICKS)
         if reached < ONE_KICK_FRACTION * speed - 1e-9:
             return False  # Body_SmartKick fails: its hold kick is overwritten by the chain

@@ -9,10 +9,18 @@ ahead (its inertia; it only kicks), at angles relative to its body (kick_table.c
 711-860). A sequence is scored as ``KickTable::evaluate`` (kick_table.cpp:1845-1940): 1000,
 minus a large penalty for falling short of the wanted speed (unless one kick comes within
 the allowed threshold), -50 for two kicks, -200 for three, -75 / -25 when the last kick needs
-more than 94 % / 90 % of the maximum power, -0.5 x the first kick's power, and the goalie's
-interference at a sub-target: where it could control the ball the sub-target is not used,
-where it could tackle (success > 0.7) -500, where it could control the ball after one dash
--600. Global frame, metres, metres per cycle.
+more than 94 % / 90 % of the maximum power, -0.5 x the last kick's power (a sequence's
+``power_`` is its last kick's, kick_table.cpp:1376, 1525, 1813), -30 when the first kick's
+noise could carry the ball out of the kickable area at its sub-target
+(``KICK_MISS_POSSIBILITY``: the kicker's movement noise, the ball's and the kick's, against
+the kickable area less the sub-target's distance less 0.05 m, kick_table.cpp:1467-1488,
+1696-1715), and the goalie's interference at a sub-target: where it could control the ball
+the sub-target is not used, where it could tackle (success > 0.7) -500, where it could control
+the ball after one dash -600. The last kick sends the ball at the target point from where it
+lies (``(target_point - state.pos_).setLength(first_speed)``, kick_table.cpp:1341, 1459,
+1679). Simplified *[I]*: three kicks are searched over every pair of sub-targets, where
+librcsc walks a precomputed table of pairs by target direction and stops after ten
+successes. Global frame, metres, metres per cycle.
 """
 
 import math
@@ -22,15 +30,19 @@ import numpy as np
 from ..constants import (
     BALL_ACCEL_MAX,
     BALL_DECAY,
+    BALL_RAND,
     BALL_SIZE,
     BALL_SPEED_MAX,
+    KICK_RAND,
+    KICKABLE_AREA,
     KICKABLE_MARGIN,
     MAX_DASH_ACCEL,
     MAX_POWER,
     PLAYER_DECAY,
+    PLAYER_RAND,
     PLAYER_SIZE,
 )
-from .geometry import normalize_deg, unit_deg
+from .geometry import direction_deg, normalize_deg, unit_deg
 from .jit import kernel
 from .keeper_actions import goalie_control_radius
 from .physics import kick_power_rate, kick_rate_at
@@ -41,6 +53,8 @@ RING_MARGINS = (0.3, 0.5, 0.7)  # of kickable_margin
 N_STATES = 8 + 12 + 15
 TACKLE_RATE_LIMIT = 0.7  # TACKLABLE above this tackle success
 INTERFERE_BUFFER = 0.15  # m beyond the control radius: KICKABLE
+KICK_MISS_BUFFER = 0.05  # m inside the kickable area the first kick's noise must stay
+KICK_MISS_PENALTY = 30.0
 
 # (distance from the kicker, angle off its body) of each sub-target
 _DISTANCES = np.concatenate([np.full(n, PLAYER_SIZE + m * KICKABLE_MARGIN + BALL_SIZE)
@@ -98,15 +112,17 @@ def _power(accel, rate_limit):
 
 
 @kernel
-def _last_kick(vx, vy, rate, ux, uy, first_speed):
-    """The last kick of a sequence, the ball at velocity (vx, vy) and kick rate ``rate``: the
-    fastest speed along (ux, uy) it reaches, at most ``first_speed``, and the power it takes."""
+def _last_kick(vx, vy, rate, x, y, tx, ty, first_speed):
+    """The last kick of a sequence, the ball at (x, y) with velocity (vx, vy) and kick rate
+    ``rate``: the fastest speed toward the target (tx, ty) it reaches, at most
+    ``first_speed``, the power it takes and the direction (unit vector)."""
+    ux, uy = unit_deg(direction_deg(tx - x, ty - y))
     speed = min(max_speed_along(vx, vy, rate, ux, uy), first_speed)
-    return speed, _power(math.hypot(ux * speed - vx, uy * speed - vy), rate)
+    return speed, _power(math.hypot(ux * speed - vx, uy * speed - vy), rate), ux, uy
 
 
 @kernel
-def _score(speed, first_speed, allowed, kicks, first_power, last_power, penalty):
+def _score(speed, first_speed, allowed, kicks, last_power, penalty, kick_miss):
     score = 1000.0 - penalty
     if speed < first_speed - 1e-9:
         if kicks > 1 or speed < allowed:
@@ -122,33 +138,59 @@ def _score(speed, first_speed, allowed, kicks, first_power, last_power, penalty)
             score -= 75.0
         elif last_power > 0.9 * MAX_POWER:
             score -= 25.0
-    return score - 0.5 * first_power
+    if kick_miss:
+        score -= KICK_MISS_PENALTY
+    return score - 0.5 * last_power
 
 
 @kernel
-def _three_kick_bound(first_power, penalty):
-    """The highest score a three-kick sequence with this first kick and first interference
-    penalty can get: :func:`_score` without its other (non-negative) deductions, computed in
-    the same order, so that no such sequence's score exceeds it (rounding is monotone)."""
-    return (1000.0 - penalty) - 200.0 - 0.5 * first_power
+def _three_kick_bound(penalty):
+    """The highest score a three-kick sequence with this first interference penalty can
+    get: :func:`_score` without its other (non-negative) deductions, computed in the same
+    order, so that no such sequence's score exceeds it (rounding is monotone)."""
+    return (1000.0 - penalty) - 200.0
 
 
 @kernel
-def plan_kicks(state, p, angle, first_speed, allowed, max_kicks):
-    """The best sequence of at most ``max_kicks`` kicks sending the ball along ``angle``
-    (deg) at ``first_speed`` (m/cycle): (score, speed reached, kicks, velocity the ball must
+def _noise_rates(state, p):
+    """The first kick's noise terms that do not depend on it (kick_table.cpp:1402-1413): the
+    kicker's movement noise and rcssserver's kick-noise position and speed rates for the ball
+    where it is now."""
+    dx, dy = state[BX] - state[p + PX], state[BY] - state[p + PY]
+    dir_rate = abs(normalize_deg(direction_deg(dx, dy) - state[p + BODY])) / 180.0
+    dist_rate = (math.hypot(dx, dy) - PLAYER_SIZE - BALL_SIZE) / KICKABLE_MARGIN
+    speed_rate = 0.5 + 0.5 * math.hypot(state[BVX], state[BVY]) / (BALL_SPEED_MAX * BALL_DECAY)
+    my_noise = math.hypot(state[p + PVX], state[p + PVY]) * PLAYER_RAND
+    return my_noise, 0.5 + 0.25 * (dir_rate + dist_rate) + speed_rate
+
+
+@kernel
+def _kick_miss(my_noise, rates, accel, rate, v1x, v1y, i):
+    """``KICK_MISS_POSSIBILITY`` of a first kick of acceleration ``accel`` (kick rate
+    ``rate`` now) leaving the ball at velocity (v1x, v1y) toward sub-target ``i``."""
+    power = accel / rate if rate > 0.0 else MAX_POWER
+    noise = my_noise + math.hypot(v1x, v1y) * BALL_RAND + KICK_RAND * (power / MAX_POWER) * rates
+    return noise > KICKABLE_AREA - _DISTANCES[i] - KICK_MISS_BUFFER
+
+
+@kernel
+def plan_kicks(state, p, tx, ty, first_speed, allowed, max_kicks):
+    """The best sequence of at most ``max_kicks`` kicks sending the ball at the target point
+    (tx, ty) at ``first_speed`` (m/cycle): (score, speed reached, kicks, velocity the ball must
     have after this cycle's kick). A sequence that reaches ``allowed`` with one kick counts as
     reaching the speed (``Body_SmartKick``'s threshold)."""
-    ux, uy = unit_deg(angle)
+    bx, by = state[BX], state[BY]
     bvx, bvy = state[BVX], state[BVY]
-    accel_now = min(MAX_POWER * kick_power_rate(state, p), BALL_ACCEL_MAX)
+    rate_now = kick_power_rate(state, p)
+    accel_now = min(MAX_POWER * rate_now, BALL_ACCEL_MAX)
     # one kick
-    speed, power = _last_kick(bvx, bvy, accel_now, ux, uy, first_speed)
-    best = _score(speed, first_speed, allowed, 1, power, power, 0.0)
+    speed, power, ux, uy = _last_kick(bvx, bvy, accel_now, bx, by, tx, ty, first_speed)
+    best = _score(speed, first_speed, allowed, 1, power, 0.0, False)
     best_speed, best_kicks = speed, 1
     best_vx, best_vy = ux * speed, uy * speed
     if max_kicks < 2 or speed >= first_speed - 1e-9:
         return best, best_speed, best_kicks, best_vx, best_vy
+    my_noise, rates = _noise_rates(state, p)
     # the sub-targets two cycles ahead and the goalie's interference there do not depend on
     # the first kick: computed once, not once per first sub-target
     x2s = np.empty(N_STATES)
@@ -161,21 +203,21 @@ def plan_kicks(state, p, angle, first_speed, allowed, max_kicks):
             pen2s[j] = _interference(state, x2s[j], y2s[j], 2)
     for i in range(N_STATES):
         x1, y1, rate1 = _sub_target(state, p, i, 1)
-        v1x, v1y = x1 - state[BX], y1 - state[BY]
+        v1x, v1y = x1 - bx, y1 - by
         a1 = math.hypot(v1x - bvx, v1y - bvy)
         if a1 > accel_now or math.hypot(v1x, v1y) > BALL_SPEED_MAX:
             continue
         pen1 = _interference(state, x1, y1, 1)
         if pen1 < 0.0:
             continue
-        p1 = _power(a1, accel_now)
+        miss = _kick_miss(my_noise, rates, a1, rate_now, v1x, v1y, i)
         # two kicks: the second from sub-target i
         in_x, in_y = v1x * BALL_DECAY, v1y * BALL_DECAY
-        speed, p2 = _last_kick(in_x, in_y, rate1, ux, uy, first_speed)
-        score = _score(speed, first_speed, allowed, 2, p1, p2, pen1)
+        speed, p2, _, _ = _last_kick(in_x, in_y, rate1, x1, y1, tx, ty, first_speed)
+        score = _score(speed, first_speed, allowed, 2, p2, pen1, miss)
         if score > best:
             best, best_speed, best_kicks, best_vx, best_vy = score, speed, 2, v1x, v1y
-        if max_kicks < 3 or _three_kick_bound(p1, pen1) <= best:
+        if max_kicks < 3 or _three_kick_bound(pen1) <= best:
             continue  # no sequence through sub-target i can beat the best
         # three kicks: sub-target i, then j
         for j in range(N_STATES):
@@ -188,8 +230,8 @@ def plan_kicks(state, p, angle, first_speed, allowed, max_kicks):
             if a2 > rate1 or math.hypot(v2x, v2y) > BALL_SPEED_MAX:
                 continue
             in2x, in2y = v2x * BALL_DECAY, v2y * BALL_DECAY
-            speed, p3 = _last_kick(in2x, in2y, rate2, ux, uy, first_speed)
-            score = _score(speed, first_speed, allowed, 3, p1, p3, pen1 + pen2)
+            speed, p3, _, _ = _last_kick(in2x, in2y, rate2, x2, y2, tx, ty, first_speed)
+            score = _score(speed, first_speed, allowed, 3, p3, pen1 + pen2, miss)
             if score > best:
                 best, best_speed, best_kicks, best_vx, best_vy = score, speed, 3, v1x, v1y
     return best, best_speed, best_kicks, best_vx, best_vy
