@@ -32,6 +32,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from .checks import check_int
 from .constants import (
     BALL_DECAY,
     BALL_RAND,
@@ -597,11 +598,22 @@ def simulated(keeper, trials, seed, rules=None):
     return frame, per_trial
 
 
-def run(reference=None, trials=1500, seed=0, rules=None, keepers=KEEPERS):
+def _first_trials(frame, keys, count):
+    """The rows of the first ``count`` trials of ``frame`` in (seed, trial) order."""
+    chosen = frame[keys].drop_duplicates().sort_values(keys).head(count)
+    return frame.merge(chosen, on=keys)
+
+
+def run(reference=None, trials=1500, seed=0, rules=None, keepers=KEEPERS, recorded=None):
     """Every comparison of the validation report: the real server's reference data
     (``reference``: its folder, default ``data/reference``) against ``trials`` simulated
-    trials per keeper (master seed ``seed``). Returns a dict of tables."""
+    trials per keeper (master seed ``seed``); the traces of at most ``recorded`` recorded
+    real trials per keeper, the first by seed and trial (None: all of them; a smoke run
+    reads fewer). Returns a dict of tables."""
     from .reference import data
+
+    if recorded is not None:
+        recorded = check_int("recorded", recorded, 1)
 
     all_trials, traces, outcomes = [], {}, {}
     steps, attacker, keeper_rows = [], [], []
@@ -613,10 +625,13 @@ def run(reference=None, trials=1500, seed=0, rules=None, keepers=KEEPERS):
         all_trials.append(sim_trials.assign(system="simulator", keeper=keeper)[
             ["system", "keeper", "outcome", "cycles"]])
         real_trace = data.recorded_traces(keeper, reference)
-        recorded = data.recorded_trials(keeper, reference)
+        real_recorded = data.recorded_trials(keeper, reference)
+        if recorded is not None:
+            real_trace = _first_trials(real_trace, ["seed", "trial"], recorded)
+            real_recorded = _first_trials(real_recorded, ["seed", "trial"], recorded)
         traces[("real", keeper)] = real_trace
         traces[("simulator", keeper)] = sim_trace
-        outcomes[("real", keeper)] = recorded[["seed", "trial", "outcome"]]
+        outcomes[("real", keeper)] = real_recorded[["seed", "trial", "outcome"]]
         outcomes[("simulator", keeper)] = sim_trials[["trial", "outcome"]]
         steps.append(one_step(real_trace).assign(keeper=keeper, system="real"))
         steps.append(one_step(sim_trace).assign(keeper=keeper, system="simulator"))

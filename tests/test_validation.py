@@ -136,3 +136,13 @@ def test_duel_states_played_out_give_the_simulators_own_rates():
     own = 100.0 * float((first.outcome == "GOAL").mean())
     assert abs(played["GOAL"] - own) < 10.0
     assert played.equals(v.play_out(first, "intercept", world, repeats=4, seed=1))
+
+
+def test_a_smoke_run_reads_the_first_recorded_trials_and_refuses_a_bad_count():
+    frame = pd.DataFrame({"seed": [102, 101, 101, 103, 101], "trial": [1, 2, 2, 1, 1],
+                          "t": [0, 0, 1, 0, 0]})
+    first = v._first_trials(frame, ["seed", "trial"], 2)
+    assert sorted(set(zip(first.seed, first.trial, strict=True))) == [(101, 1), (101, 2)]
+    assert len(first) == 3  # both rows of (101, 2)
+    with pytest.raises(ValueError, match="recorded"):
+        v.run(trials=1, recorded=0)
