@@ -244,10 +244,9 @@ def catch_table(traces, outcomes):
     for key, trace in traces.items():
         keys = _trial_keys(trace)
         groups = trace.groupby(keys, sort=False)
-        last = (groups.t.transform("max") == trace.t).to_numpy()
-        following = groups.shift(-1)
-        sent = ((trace.keeper_command == "catch").to_numpy()) & ~last
-        now, after = trace[sent], following[sent]
+        last_t = groups.t.transform("max").to_numpy()
+        sent = (trace.keeper_command == "catch").to_numpy() & (trace.t.to_numpy() != last_t)
+        now, after = trace[sent], _next_rows(trace)[sent]
         angle = np.radians(now.keeper_body + now.keeper_arg1.astype(float))
         dx, dy = now.ball_x - now.keeper_x, now.ball_y - now.keeper_y
         along = dx * np.cos(angle) + dy * np.sin(angle)
@@ -255,7 +254,7 @@ def catch_table(traces, outcomes):
         inside = ((along >= 0.0) & (along <= CATCHABLE_AREA_L)
                   & (across.abs() <= 0.5 * CATCHABLE_AREA_W)).to_numpy()
         ends = now[keys].merge(outcomes[key], on=keys, how="left").outcome.to_numpy()
-        next_last = (after.t.to_numpy() == groups.t.transform("max")[sent].to_numpy())
+        next_last = after.t.to_numpy() == last_t[sent]
         captured = next_last & (ends == "CAPTURED_BY_DEFENSE")
         n = groups.ngroups
         rows.append({"system": key[0], "keeper": key[1], "trials": n,
@@ -342,13 +341,12 @@ def _countdown(trace, prefix, command, cycles):
     the ban (player.cpp:1339)."""
     keys = _trial_keys(trace)
     sent = (trace[f"{prefix}_command"] == command).to_numpy()
-    trial = trace[keys].astype(str).agg("/".join, axis=1).to_numpy() if len(keys) > 1 \
-        else trace[keys[0]].to_numpy()
+    starts = (trace[keys] != trace[keys].shift()).any(axis=1).to_numpy()
     t = trace.t.to_numpy()
     left = np.zeros(len(trace))
     last = -np.inf
     for i in range(len(trace)):
-        if i == 0 or trial[i] != trial[i - 1]:
+        if starts[i]:
             last = -np.inf
         left[i] = max(0.0, cycles - (t[i] - last))
         if sent[i] and left[i] == 0.0:

@@ -80,7 +80,7 @@ def traces(series, folder=None):
 def recorded_series(keeper, folder=None):
     """The recorded series of a keeper, in order: ``<keeper>-recorded``, then any later ones
     (``<keeper>-recorded-2``, ...)."""
-    names = [n for n in trials(folder).series.unique()
+    names = [n for n in _trials(_folder(folder)).series.unique()
              if re.fullmatch(rf"{re.escape(keeper)}-recorded(-\d+)?", n)]
     return sorted(names, key=lambda n: (len(n), n))
 
