@@ -281,11 +281,11 @@ def duels(trace):
 
 
 def play_out(rows, keeper, rules=None, repeats=DUEL_REPEATS, seed=0):
-    """The simulator's outcome shares from recorded rows: each row's state (both players
-    believing it, the attacker holding the ball) played to the trial's end ``repeats``
-    times with ``keeper``. A trace does not hold the attacker's belief of the keeper, which
-    the "librcsc" perception keeps: it starts as seen in that row. Returns a Series of
-    shares (%) by outcome name."""
+    """The simulator's outcome shares from recorded rows: each row's state (the attacker
+    holding the ball) played to the trial's end ``repeats`` times with ``keeper``. A trace
+    holds no beliefs: both players start from having seen the cycle before the row exactly,
+    the attacker's belief of the keeper included (:func:`.kernels.replay.believe_recorded`).
+    Returns a Series of shares (%) by outcome name."""
     from .kernels.referee import OUTCOME_NAMES
     from .kernels.replay import play_out as play
     from .rules import TrialRules

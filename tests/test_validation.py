@@ -118,24 +118,24 @@ def test_catches_count_those_before_the_last_cycle_and_those_that_stop_the_ball(
     assert row["of those, captured next cycle %"] == pytest.approx(100.0)
 
 
-def test_duel_states_played_out_give_the_simulators_own_rates():
-    # a duel state rebuilt from a trace's row and played on must behave as the trial did:
-    # missing state (the attacker's belief, the holder) once showed as 7 % goals against 29 %.
-    # Under the "world" perception, where a trace row holds all the state the agents decide
-    # on; under "librcsc" the attacker's belief of the keeper is not in a trace (play_out
-    # starts it as seen this cycle)
-    world = TrialRules(perception="world")
-    trace, trials = v.simulated("intercept", 300, 5, world)
+@pytest.mark.parametrize("perception", ["librcsc", "world"])
+def test_duel_states_played_out_give_the_simulators_own_rates(perception):
+    # a duel state rebuilt from a trace's row and played on must behave as the trial did.
+    # Missing state once showed as 7 % goals against 29 % (the attacker's belief, the holder);
+    # beliefs set to the row itself rather than to the cycle before it (believe_recorded) as
+    # 44.6 % against 56.3 % under "librcsc": the attacker took the moving ball for one at rest
+    rules = TrialRules(perception=perception)
+    trace, trials = v.simulated("intercept", 300, 5, rules)
     first = v.duels(trace).merge(trials[["trial", "outcome"]], on="trial")
     assert len(first) > 200
     attacker = np.hypot(first.ball_x - first.attacker_x, first.ball_y - first.attacker_y)
     keeper = np.hypot(first.ball_x - first.keeper_x, first.ball_y - first.keeper_y)
     assert (attacker <= 1.085).all() and (keeper < v.DUEL_DISTANCE).all()
-    played = v.play_out(first, "intercept", world, repeats=4, seed=1)
+    played = v.play_out(first, "intercept", rules, repeats=4, seed=1)
     assert played.sum() == pytest.approx(100.0)
     own = 100.0 * float((first.outcome == "GOAL").mean())
-    assert abs(played["GOAL"] - own) < 10.0
-    assert played.equals(v.play_out(first, "intercept", world, repeats=4, seed=1))
+    assert abs(played["GOAL"] - own) < 6.0
+    assert played.equals(v.play_out(first, "intercept", rules, repeats=4, seed=1))
 
 
 def test_a_smoke_run_reads_the_first_recorded_trials_and_refuses_a_bad_count():

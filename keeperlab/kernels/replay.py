@@ -5,16 +5,47 @@ commands keeperlab's agents choose in given states. Every row of ``states`` is a
 
 import numpy as np
 
+from ..constants import PLAYER_DECAY
 from .attacker import attacker_command
+from .attacker_view import reset_view
 from .goalie import agent2d_goalie_command
 from .intercept_table import new_table
 from .jit import kernel
 from .keeper_actions import keeper_action_command
 from .physics import advance, apply_command, resolve_collisions
 from .referee import IN_GAME, N_OUTCOMES
-from .state import ATTACKER, KEEPER, STATE_SIZE
+from .state import (
+    AK_SEEN_X,
+    AK_SEEN_Y,
+    AK_X,
+    AK_Y,
+    ATTACKER,
+    AWM_BVX,
+    AWM_BVY,
+    AWM_BX,
+    AWM_BY,
+    BVX,
+    BVY,
+    BX,
+    BY,
+    KEEPER,
+    PVX,
+    PVY,
+    PX,
+    PY,
+    STATE_SIZE,
+    WM_AVX,
+    WM_AVY,
+    WM_AX,
+    WM_AY,
+    WM_BVX,
+    WM_BVY,
+    WM_BX,
+    WM_BY,
+)
 from .trial import BEHAVIOUR_AGENT2D, N_PATHS, policy_behaviour, step_cycle
 from .world_model import (
+    BALL_DECAY_BELIEF,
     believed_state,
     keeper_opponent_control,
     reset_attacker_belief,
@@ -80,10 +111,37 @@ def keeper_commands(states, behaviours, opponent_control):
 
 
 @kernel
+def believe_recorded(state):
+    """Both players' beliefs for a recorded ``state`` (a trace's row, whose cycle has not been
+    perceived yet): what they would hold had they seen the cycle before it exactly. Each
+    belief is set one cycle back through its own prediction (a ball by ``x - v / decay``,
+    ``v / decay``; a player by ``x - v``), so that this cycle's prediction, or a velocity
+    taken from the change of a seen position, lands on the recorded state; a belief set to
+    the state itself would be predicted a cycle ahead of it, and a velocity from the change
+    of position would come out near zero. The attacker's belief of the keeper starts as seen
+    (:func:`.attacker_view.reset_view`)."""
+    reset_beliefs(state, True)
+    reset_attacker_belief(state, True)
+    reset_view(state)
+    vx, vy = state[BVX] / BALL_DECAY_BELIEF, state[BVY] / BALL_DECAY_BELIEF
+    state[WM_BX], state[WM_BY] = state[BX] - vx, state[BY] - vy
+    state[WM_BVX], state[WM_BVY] = vx, vy
+    state[AWM_BX], state[AWM_BY] = state[BX] - vx, state[BY] - vy
+    state[AWM_BVX], state[AWM_BVY] = vx, vy
+    a, k = ATTACKER, KEEPER
+    state[WM_AX] = state[a + PX] - state[WM_AVX]
+    state[WM_AY] = state[a + PY] - state[WM_AVY]
+    state[AK_X] = state[k + PX] - state[k + PVX]
+    state[AK_Y] = state[k + PY] - state[k + PVY]
+    state[AK_SEEN_X] = state[k + PX] - state[k + PVX] / PLAYER_DECAY
+    state[AK_SEEN_Y] = state[k + PY] - state[k + PVY] / PLAYER_DECAY
+
+
+@kernel
 def play_out(states, rules, policy, repeats, world_rng, policy_rng):
     """Each state played to the trial's end ``repeats`` times by keeperlab's agents (keeper
     ``policy`` as in :func:`keeperlab.kernels.trial.run_trials`), both players starting
-    from a belief equal to the state. Returns the count of each outcome code per state,
+    from the beliefs of :func:`believe_recorded`. Returns the count of each outcome code per state,
     shape (n, N_OUTCOMES)."""
     n = states.shape[0]
     counts = np.zeros((n, N_OUTCOMES), dtype=np.int64)
@@ -92,8 +150,7 @@ def play_out(states, rules, policy, repeats, world_rng, policy_rng):
     for i in range(n):
         for _ in range(repeats):
             state = states[i].copy()
-            reset_beliefs(state, True)
-            reset_attacker_belief(state, True)
+            believe_recorded(state)
             outcome = IN_GAME
             while outcome == IN_GAME:
                 outcome = step_cycle(state, rules, policy_behaviour(policy, policy_rng),
