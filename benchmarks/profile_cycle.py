@@ -67,7 +67,7 @@ try:  # the attacker's view, neck and belief of the keeper (perception "librcsc"
         own_kick,
         update_attacker_view,
     )
-    from keeperlab.kernels.params import PERCEPTION, PERCEPTION_LIBRCSC
+    from keeperlab.kernels.params import INTERCEPT_NECK, PERCEPTION, PERCEPTION_LIBRCSC
     from keeperlab.kernels.world_model import attacker_view_width
 except ImportError:  # a baseline from before them
     PERCEPTION, PERCEPTION_LIBRCSC = 0, -1.0
@@ -268,7 +268,8 @@ def _run(code, states, true, att, kee, flags, decisions, commands, behaviours, r
             if rules[PERCEPTION] == PERCEPTION_LIBRCSC:
                 s[:] = true[i]
                 own_kick(s, commands[i, 0])
-                look(s, decisions[i], next_body_after(s, commands[i, 0]), attacker_view_width(s))
+                look(s, decisions[i], next_body_after(s, commands[i, 0]), attacker_view_width(s),
+                     rules[INTERCEPT_NECK] > 0.0)
                 sink += s[0]
             continue
         s[:] = att[i]

@@ -52,6 +52,14 @@ class TrialRules:
             effect (True, as the real agents have it): a player that believes the other can
             kick the ball, and cannot itself, believes the ball stands still and predicts it
             so until it sees its velocity again (rcsc/player/world_model.cpp:1724-1733).
+        intercept_neck: with the "librcsc" perception, the intercepting attacker's neck and
+            view as Neck_OffensiveInterceptNeck has them (True: its view rules, the shoot
+            point, a field scan while the ball was seen within a cycle;
+            :func:`keeperlab.kernels.attacker_view.intercept_look`) rather than its
+            goalie-or-scan branch near the goal and ball-or-scan elsewhere (False, the
+            default). With it the attacker's views and cones agree better with the real
+            attacker's and the INTERCEPT keeper saves about 6 points more than on the real
+            server (docs/modelling.md, *What still differs*).
     """
 
     ball_x_min: float = 0.0
@@ -66,6 +74,7 @@ class TrialRules:
     perception: str = "librcsc"
     agent_start_noops: int = 2
     opponent_control: bool = True
+    intercept_neck: bool = False
 
     def __post_init__(self):
         for name in ("ball_x_min", "ball_x_max", "ball_y_min", "ball_y_max"):
@@ -88,7 +97,7 @@ class TrialRules:
         if self.perception not in PERCEPTIONS:
             raise ValueError(f"perception must be one of {sorted(PERCEPTIONS)}, "
                              f"got {self.perception!r}")
-        for name in ("noise", "carry_body_angle", "opponent_control"):
+        for name in ("noise", "carry_body_angle", "opponent_control", "intercept_neck"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
 
@@ -107,6 +116,7 @@ class TrialRules:
         values[rp.PERCEPTION] = PERCEPTIONS[self.perception]
         values[rp.AGENT_NOOPS] = self.agent_start_noops
         values[rp.OPPONENT_CONTROL] = 1.0 if self.opponent_control else 0.0
+        values[rp.INTERCEPT_NECK] = 1.0 if self.intercept_neck else 0.0
         return values
 
     def to_dict(self):

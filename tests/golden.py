@@ -16,7 +16,10 @@ they were but for the trace hashes of the new world-model slots; then rcssserver
 arithmetic, which changed the Agent2D goalie's trials, when the "librcsc" perception joined
 the fingerprint as the new default; then KickTable's score by the last kick's power, its
 kick-miss mark and the last kick aimed from its sub-target, which changed every keeper's
-trials); ``tests/test_golden.py``
+trials; then SelfPassGenerator's goalie check from its last seen position with its range
+widened by the position count, doTurnToForward's stale-goalie margin and three new
+attacker-view slots, which changed the "librcsc" perception's trials and the Sarsa runs and
+left the others as they were but for their trace hashes); ``tests/test_golden.py``
 compares the current code against it.
 
     python tests/golden.py    # rewrite tests/data/golden_decisions.json (only on purpose)

@@ -272,3 +272,35 @@ def test_a_ball_about_to_leave_the_pitch_is_kickable_at_the_edge():
     assert att.believes_kickable(state, S.ATTACKER)
     state[S.AV_BALL_COUNT] = 1.0  # not seen this cycle: no forcing
     assert not att.believes_kickable(state, S.ATTACKER)
+
+
+def test_the_self_pass_check_starts_from_where_the_goalie_was_last_seen():
+    # SelfPassGenerator::checkOpponent takes the goalie's seenPos, not its position predicted
+    # since (self_pass_generator.cpp:613-615), and widens its range by the position count
+    # (:645). Believed (predicted) far off the course, last seen three cycles ago on it.
+    state = make_state(ball=(30.6, 0.0), attacker=(30.0, 0.0, 0.0), keeper=(40.0, 14.0, 180.0))
+    target = (40.0, 0.0)
+    assert not att.self_pass_goalie_first(state, A, *target, 8)  # seen now: far off
+    state[S.AK_KNOWN] = 1.0
+    state[S.AK_POS_COUNT] = 3.0
+    state[S.AK_SEEN_X], state[S.AK_SEEN_Y] = 41.0, 1.0
+    assert att.self_pass_goalie_first(state, A, *target, 8)
+    # the range grows by the count: 10.4 m from the receive point, a goalie seen 3 cycles
+    # ago is within 1 m/cycle x (9 + 3) + 1.3 m, and its count bonus brings it there in time;
+    # within 9 cycles alone it would have been left out as too far
+    state = make_state(ball=(30.6, 0.0), attacker=(30.0, 0.0, 0.0), keeper=(50.0, 3.0, 180.0))
+    state[S.AK_KNOWN] = 1.0
+    state[S.AK_SEEN_X], state[S.AK_SEEN_Y] = 50.0, 3.0
+    assert not att.self_pass_goalie_first(state, A, *target, 9)
+    state[S.AK_POS_COUNT] = 3.0
+    assert att.self_pass_goalie_first(state, A, *target, 9)
+
+
+def test_turning_forward_counts_a_stale_goalie_nearer():
+    # Bhv_ChainAction::doTurnToForward takes up to three cycles of the goalie's top speed
+    # off its distance (bhv_chain_action.cpp:390-391): 5 m away, seen 2 cycles ago, is 3 m
+    state = make_state(ball=(20.5, 0.0), attacker=(20.0, 0.0, 180.0), keeper=(15.0, 0.0, 0.0))
+    command = np.zeros(3)
+    assert att.turn_to_forward(state.copy(), A, command)
+    state[S.AK_POS_COUNT] = 2.0
+    assert not att.turn_to_forward(state.copy(), A, command)

@@ -89,10 +89,10 @@ def test_the_view_changes_only_in_a_cycle_with_a_see():
     state = viewed(ball=(10.6, 0.0), attacker=(10.0, 0.0, 0.0))
     state[S.INT_TURNS], state[S.INT_DASHES] = 1.0, 4.0
     state[S.AV_SAW] = 0.0
-    av.look(state, av.SELF_PASS, 0.0, av.NARROW)
+    av.look(state, av.SELF_PASS, 0.0, av.NARROW, False)
     assert state[S.AWM_VIEW] == av.NARROW
     state[S.AV_SAW] = 1.0
-    av.look(state, av.SELF_PASS, 0.0, av.NARROW)
+    av.look(state, av.SELF_PASS, 0.0, av.NARROW, False)
     assert state[S.AWM_VIEW] == av.NORMAL
 
 
@@ -101,3 +101,50 @@ def test_the_librcsc_perception_plays_whole_trials():
     assert result.episodes == 20 and result.cycles.min() > 0
     again = simulate("intercept", 20, seed=3, rules=TrialRules(perception="librcsc"))
     assert (again.outcomes == result.outcomes).all() and (again.cycles == result.cycles).all()
+
+
+def _intercepting(self_min, opp_min, ball=(15.0, 0.0), ball_vel=(0.0, 0.0)):
+    state = viewed(ball=ball, ball_vel=ball_vel, attacker=(10.0, 0.0, 0.0),
+                   keeper=(40.0, 0.0, 180.0))
+    state[S.AWM_BX], state[S.AWM_BY] = ball
+    state[S.AWM_BVX], state[S.AWM_BVY] = ball_vel
+    state[S.AV_SELF_MIN], state[S.AV_OPP_MIN] = self_min, opp_min
+    return state
+
+
+@pytest.mark.parametrize("self_min, opp_min, expected", [
+    (4, 3, av.WIDE),  # reaches it in 4, the keeper not before 3, the ball seen now
+    (3, 2, av.NORMAL),
+    (12, 20, av.NORMAL),  # beyond 10 cycles
+    (5, 20, av.NARROW),  # View_Synch within 6
+    (8, 20, -1),  # between: the View_Tactical width stays
+])
+def test_the_intercept_necks_view_follows_the_reach_cycles(self_min, opp_min, expected):
+    # neck_offensive_intercept_neck.cpp:112-162, the next ball 5 m ahead in the body's line
+    state = _intercepting(self_min, opp_min)
+    view, visible, safe = av.intercept_view(state, 0.0, 10.0, 0.0)
+    assert view == expected and not visible and safe
+
+
+def test_the_intercept_neck_scans_the_field_while_the_ball_was_just_seen():
+    # ball seen within a cycle, not near the goal: Neck_TurnToLowConfTeammate, which with no
+    # teammate is Neck_ScanField (neck_turn_to_low_conf_teammate.cpp:55-58); the option off,
+    # the neck looks at the ball (ball-or-scan with the ball seen a cycle ago)
+    for count, scans in ((1.0, True), (3.0, False)):
+        state = _intercepting(8, 20)
+        state[S.AV_BALL_COUNT] = count
+        for i in range(S.N_DIR_BINS):  # only the directions behind the body are stale
+            state[S.DIR_COUNT + i] = 0.0
+        state[S.DIR_COUNT + av.dir_index(100.0)] = 9.0
+        av.look(state, av.INTERCEPT, 0.0, av.NARROW, True)
+        assert (abs(state[S.AV_FACE]) > 40.0) == scans
+        state[S.AV_BALL_COUNT] = 1.0
+        av.look(state, av.INTERCEPT, 0.0, av.NARROW, False)
+        assert abs(state[S.AV_FACE]) < 40.0
+
+
+def test_the_intercept_neck_option_plays_whole_trials():
+    rules = TrialRules(intercept_neck=True)
+    result = simulate("intercept", 20, seed=3, rules=rules)
+    assert (result.outcomes == simulate("intercept", 20, seed=3, rules=rules).outcomes).all()
+    assert not (result.cycles == simulate("intercept", 20, seed=3).cycles).all()

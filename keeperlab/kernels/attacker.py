@@ -85,10 +85,15 @@ from .sorting import stable_argsort
 from .state import (
     AK_BODY_COUNT,
     AK_GHOST,
+    AK_KNOWN,
     AK_POS_COUNT,
+    AK_SEEN_X,
+    AK_SEEN_Y,
     AK_VEL_COUNT,
     ATTACKER,
     AV_BALL_COUNT,
+    AV_OPP_MIN,
+    AV_SELF_MIN,
     BODY,
     BVX,
     BVY,
@@ -371,6 +376,13 @@ def _y_rate(length, ty):
 
 @kernel
 def best_shot(state, p):
+    """The best shoot course of a kickable ball: :func:`best_shot_from` with the one-kick
+    speed of each target."""
+    return best_shot_from(state, p, -1.0)
+
+
+@kernel
+def best_shot_from(state, p, one_step_speed):
     """The best shoot course (``ShootGenerator`` + ``evaluateCourses``): (score, target x,
     target y, first speed, one-kick max speed); score is ``NOT_FOUND`` when the goalie
     catches every course. Per target the speed rises from max((distance + 5) x 0.06, the
@@ -379,7 +391,10 @@ def best_shot(state, p):
     reaches it) x (1 - exp(-a^2 / 2 s^2)), a its angle off the goalie and s 1 deg when the
     goalie never reaches it, else 10 deg, x the centre preference beyond 8 m; the first
     course of the highest score wins. Targets are visited by their best possible score, and
-    a target that cannot beat the best so far is not searched: the result is the same."""
+    a target that cannot beat the best so far is not searched: the result is the same.
+    ``one_step_speed`` is the one-step maximum speed of every target, or negative for the kickable
+    ball's own (``KickTable::calc_max_velocity``); ShootGenerator gives a ball not yet
+    kickable 0.1 m/cycle from its next position (shoot_generator.cpp:145, 240-246)."""
     k = KEEPER
     tx = PITCH_HALF_LENGTH
     if state[BX] > SHOOT_CLOSE_X and abs(state[BY]) < GOAL_HALF_WIDTH:
@@ -410,7 +425,7 @@ def best_shot(state, p):
         if bounds[i] < best:
             break  # no later target can beat it (they are visited by their bound)
         ty, length, angle = ys[i], lengths[i], angles[i]
-        one = one_kick_max_speed(state, p, angle)
+        one = one_kick_max_speed(state, p, angle) if one_step_speed < 0.0 else one_step_speed
         speed = max((length + 5.0) * (1.0 - BALL_DECAY), one, SHOOT_MIN_SPEED)
         speed = min(speed, BALL_SPEED_MAX)
         delta = abs(normalize_deg(angle - goalie_dir))
@@ -587,24 +602,30 @@ def short_dribble_goalie_first(state, p, tx, ty, step):
 def self_pass_goalie_first(state, p, tx, ty, step):
     """``SelfPassGenerator::checkOpponent`` against the goalie (self_pass_generator.cpp:582-784):
     whether it reaches the receive point (tx, ty) no later than the attacker's ``step``
-    cycles. Its inertia point after ``step`` cycles; out of reach beyond 1 m/cycle x step +
-    control; else its turns (no back dash) and dashes over (distance - control - 0.2 - 1 % of
+    cycles. From where it was last seen, with the velocity it was seen with, its inertia
+    point after ``step`` cycles; out of reach beyond 1 m/cycle x (step + its position count)
+    + control; else its turns (no back dash) and dashes over (distance - control - 0.2 - 1 % of
     its distance from the kicker), plus one cycle when it turns, less its bonus (+1 short of
     x = 27 and +1 when it stands more than 0.8 m ahead along the kick, else no bonus; -5 while
     tackling) fit into ``step``. Goalies more than 4 m behind the kick are ignored."""
     k = KEEPER
     gx, gy = state[k + PX], state[k + PY]
+    # where it was last seen, not where it is believed now (``seenPos``, :604-606); the two
+    # are one while it is seen every cycle, and always with the "world" perception
+    sx, sy = gx, gy
+    if state[AK_KNOWN] > 0.0 and state[AK_POS_COUNT] > 0.0:
+        sx, sy = state[AK_SEEN_X], state[AK_SEEN_Y]
     control = goalie_control_radius(tx, ty)
     f = player_travel_factor(step)
-    ox = gx + state[k + PVX] * f
-    oy = gy + state[k + PVY] * f
+    ox = sx + state[k + PVX] * f
+    oy = sy + state[k + PVY] * f
     target_dist = math.hypot(tx - ox, ty - oy)
-    if target_dist > PLAYER_REAL_SPEED_MAX * step + control:
+    if target_dist > PLAYER_REAL_SPEED_MAX * (step + state[AK_POS_COUNT]) + control:
         return False  # too far to matter (tested first: it needs no trigonometry)
     kick_x = tx - state[BX]
     kick_y = ty - state[BY]
     kick_d = math.hypot(kick_x, kick_y)
-    rel_x = ((gx - state[BX]) * kick_x + (gy - state[BY]) * kick_y) / max(kick_d, 1e-12)
+    rel_x = ((sx - state[BX]) * kick_x + (sy - state[BY]) * kick_y) / max(kick_d, 1e-12)
     if rel_x < DRIBBLE_BEHIND:
         return False
     if target_dist - control < 0.001:
@@ -1031,7 +1052,8 @@ def hold_ball(state, p, command):
 # --- turning toward the attack (Bhv_ChainAction::doTurnToForward) -------------------------
 @kernel
 def turn_to_forward(state, p, command):
-    """Facing more than 110 deg away from (42, 0) with the goalie over 4 m away: turn toward
+    """Facing more than 110 deg away from (42, 0) with the goalie over 4 m away (less its top
+    speed for each cycle it has not been seen, up to three): turn toward
     (42, y / 2) when the ball stays kickable, else kick the ball to the keep point around the
     player where the goalie is slowest to reach it, and turn next cycle
     (bhv_chain_action.cpp:355-642). True when it acted."""
@@ -1039,7 +1061,9 @@ def turn_to_forward(state, p, command):
     forward = direction_deg(FORWARD_POINT_X - state[p + PX], -state[p + PY])
     if abs(normalize_deg(forward - state[p + BODY])) < FORWARD_TURN_ANGLE:
         return False
-    if math.hypot(state[k + PX] - state[p + PX], state[k + PY] - state[p + PY]) < \
+    # a goalie seen cycles ago may be nearer by its top speed each (up to 3, :390-391)
+    if math.hypot(state[k + PX] - state[p + PX], state[k + PY] - state[p + PY]) - \
+            min(max(state[AK_POS_COUNT], 0.0), 3.0) * PLAYER_REAL_SPEED_MAX < \
             FORWARD_CLEAR_DISTANCE:
         return False
     face_x = FORWARD_POINT_X
@@ -1277,6 +1301,8 @@ def attacker_command(state, command):
     reach = np.empty((INTERCEPT_CANDIDATES, N_FIELDS))
     n = self_intercept(state, p, False, -PITCH_HALF_LENGTH, reach, False, opp_min)
     self_min = int(reach[0, I_CYCLE])
+    state[AV_SELF_MIN] = self_min  # the intercept neck's view reads this decision's table
+    state[AV_OPP_MIN] = opp_min
     if self_min <= 3 or self_min < opp_min + 3:
         intercept_with(state, p, False, -PITCH_HALF_LENGTH, opp_min, reach, n, command)
         return DECISION_INTERCEPT

@@ -42,7 +42,9 @@ and ball-or-scan elsewhere, without its own view rules. Global frame, metres, de
 import math
 
 from ..constants import (
+    BALL_DECAY,
     BALL_SPEED_MAX,
+    GOAL_HALF_WIDTH,
     INERTIA_MOMENT,
     KICKABLE_AREA,
     MAX_POWER,
@@ -52,6 +54,7 @@ from ..constants import (
 )
 from . import commands as cmd
 from .attacker import (
+    DECISION_GO_TO,
     DECISION_HOLD,
     DECISION_INTERCEPT,
     DECISION_RUN,
@@ -59,6 +62,8 @@ from .attacker import (
     DECISION_SHOOT,
     DECISION_SHORT_DRIBBLE,
     DECISION_TURN,
+    NOT_FOUND,
+    best_shot_from,
 )
 from .geometry import direction_deg, normalize_deg, unit_deg
 from .jit import kernel
@@ -80,8 +85,11 @@ from .state import (
     AK_Y,
     ATTACKER,
     AV_BALL_COUNT,
+    AV_BALL_VEL_COUNT,
     AV_FACE,
+    AV_OPP_MIN,
     AV_SAW,
+    AV_SELF_MIN,
     AV_SINCE_SEE,
     AWM_BVX,
     AWM_BVY,
@@ -90,8 +98,13 @@ from .state import (
     AWM_LOST,
     AWM_VIEW,
     BODY,
+    BVX,
+    BVY,
+    BX,
+    BY,
     COUNT_CAP,
     DIR_COUNT,
+    FROZEN,
     INT_DASHES,
     INT_TURNS,
     INT_TX,
@@ -110,7 +123,10 @@ from .world_model import (
     SYNCH_CONE,
     SYNCH_INTERVAL,
     VISIBLE_DISTANCE,
+    WIDE,
+    attacker_believed_state,
     attacker_sees_ball,
+    believes_opponent_kickable,
 )
 
 UNUM_FAR = 20.0  # m: velocity and body come with a sighting this close (unum_far_length)
@@ -135,10 +151,18 @@ GOALIE_EDGE = 7.0  # deg inside the cone's edge
 GOAL_POST_X, GOAL_POST_Y = 51.5, 7.01  # m: the goal side Neck_TurnToGoalieOrScan looks at
 INTERCEPT_GOALIE_X, INTERCEPT_GOALIE_Y = 34.0, 17.0  # m: next ball here -> look at the goalie
 FAR_AWAY = -1.0e4  # m: where a forgotten keeper is put in the believed state
+GO_TO_LOOK_BALL_DISTANCE = 18.0  # m: Bhv_BasicMove looks at the ball a kickable keeper holds
+NEAREST_OPPONENT_COUNT = 10.0  # getOpponentNearestTo's count threshold (intercept neck, :95)
+TRAP_DECAY = BALL_DECAY ** 5  # the intercept neck's trap speed: five cycles' decay (:117)
+FAST_TRAP_RATE = 1.7  # x kickable area: a ball this fast at 5 cycles is watched (:196)
+SHOOT_CONSIDER_DISTANCE = 30.0  # m from the goal: ShootGenerator's range (:136)
+ARRIVING_ONE_KICK_SPEED = 0.1  # m/cycle: a not yet kickable ball's one-step speed (:246)
+SHOOT_POINT_BUFFER = 10.0  # deg: doTurnNeckToShootPoint's angle_buf (:309)
 
 # the attacker's decisions this module tells apart
 SHOOT, SHORT_DRIBBLE, SELF_PASS = DECISION_SHOOT, DECISION_SHORT_DRIBBLE, DECISION_SELF_PASS
 HOLD, RUN, INTERCEPT, TURN = DECISION_HOLD, DECISION_RUN, DECISION_INTERCEPT, DECISION_TURN
+GO_TO = DECISION_GO_TO
 
 
 # --- direction counts (WorldModel::dirCount, updateDirCount) --------------------------------
@@ -182,6 +206,8 @@ def reset_view(state):
     state[AV_SINCE_SEE] = 0.0
     state[AV_SAW] = 0.0
     state[AV_BALL_COUNT] = 0.0
+    state[AV_BALL_VEL_COUNT] = 0.0
+    state[AV_SELF_MIN] = state[AV_OPP_MIN] = 0.0
     for i in range(N_DIR_BINS):
         state[DIR_COUNT + i] = DIR_COUNT_CAP
 
@@ -386,11 +412,14 @@ def turn_to_ball(state, next_body, mx, my, view):
 @kernel
 def turn_to_ball_or_scan(state, next_body, mx, my, view, count_threshold):
     """Neck_TurnToBallOrScan (neck_turn_to_ball_or_scan.cpp:52-96): scan when the ball was
-    seen within ``count_threshold`` cycles or is out of the neck's reach, else the ball."""
+    seen within ``count_threshold`` cycles, seen this cycle and its next position within
+    the visible distance less 0.2 m, or out of the neck's reach; else the ball."""
     width = SYNCH_CONE[view]
     if state[AV_BALL_COUNT] <= count_threshold:
         return scan(state, next_body, mx, my, view)
     bx, by = state[AWM_BX] + state[AWM_BVX], state[AWM_BY] + state[AWM_BVY]
+    if state[AV_BALL_COUNT] <= 0.0 and math.hypot(bx - mx, by - my) < VISIBLE_DISTANCE - 0.2:
+        return scan(state, next_body, mx, my, view)
     if abs(normalize_deg(direction_deg(bx - mx, by - my) - next_body)) > \
             NECK_RANGE + 0.5 * width + 2.0:
         return scan(state, next_body, mx, my, view)
@@ -460,11 +489,180 @@ def neck_face(state, decision, next_body, view):
         return scan(state, next_body, mx, my, view)
     if decision == HOLD or decision == TURN:
         return scan(state, next_body, mx, my, view)
-    if decision == INTERCEPT:
-        bx, by = state[AWM_BX] + state[AWM_BVX], state[AWM_BY] + state[AWM_BVY]
-        if bx > INTERCEPT_GOALIE_X and abs(by) < INTERCEPT_GOALIE_Y:
-            return turn_to_goalie_or_scan(state, next_body, mx, my, view, 0.0)
+    if decision == GO_TO and keeper_kickable_belief(state):
+        bx, by = state[AWM_BX], state[AWM_BY]
+        if math.hypot(bx - state[a + PX], by - state[a + PY]) < GO_TO_LOOK_BALL_DISTANCE:
+            return turn_to_ball(state, next_body, mx, my, view)
     return turn_to_ball_or_scan(state, next_body, mx, my, view, 0.0)
+
+
+# --- Neck_OffensiveInterceptNeck, the intercepting attacker's neck and view ------------------
+@kernel
+def keeper_kickable_belief(state):
+    """``WorldModel::existKickableOpponent`` on the attacker's belief of the keeper."""
+    if state[AK_KNOWN] <= 0.0 or state[AWM_LOST] > 0.0:
+        return False
+    a = ATTACKER
+    return believes_opponent_kickable(state[a + PX], state[a + PY], state[AK_X], state[AK_Y],
+                                      state[AK_POS_COUNT], state[AWM_BX], state[AWM_BY],
+                                      state[AV_BALL_COUNT], state[KEEPER + FROZEN] > 0.0)
+
+
+@kernel
+def turn_to_ball_and_keeper(state, next_body, mx, my, view):
+    """Neck_TurnToBallAndPlayer with the keeper (neck_turn_to_ball_and_player.cpp:55-170):
+    both next positions in one cone, bisected, when the neck can face both and they are less
+    than the width less 5 deg apart; the one it can face otherwise (the keeper by
+    Neck_TurnToPlayerOrScan(0)); a scan when neither."""
+    if state[AK_GHOST] > 0.0:
+        return turn_to_ball(state, next_body, mx, my, view)
+    width = SYNCH_CONE[view]
+    reach = NECK_RANGE + 0.5 * width - 2.0
+    ball = direction_deg(state[AWM_BX] + state[AWM_BVX] - mx, state[AWM_BY] + state[AWM_BVY] - my)
+    px, py = state[AK_X] + state[AK_VX], state[AK_Y] + state[AK_VY]
+    keeper = direction_deg(px - mx, py - my)
+    face_ball = abs(normalize_deg(ball - next_body)) < reach
+    face_keeper = abs(normalize_deg(keeper - next_body)) < reach
+    if not face_ball and not face_keeper:
+        return scan(state, next_body, mx, my, view)
+    if not face_keeper:
+        return turn_to_ball(state, next_body, mx, my, view)
+    if not face_ball:
+        if state[AK_POS_COUNT] <= 0.0:
+            return scan(state, next_body, mx, my, view)
+        return turn_to_point(state, next_body, mx, my, view, px, py)
+    gap = normalize_deg(keeper - ball)
+    if abs(gap) > width - 5.0:
+        return turn_to_ball(state, next_body, mx, my, view)
+    return _neck_clip(next_body, ball + 0.5 * gap)
+
+
+@kernel
+def intercept_view(state, next_body, mx, my):
+    """The view Neck_OffensiveInterceptNeck asks for (neck_offensive_intercept_neck.cpp:
+    71-162), from this decision's reach cycles (``AV_SELF_MIN``, ``AV_OPP_MIN``): WIDE when
+    the attacker reaches the ball in 4 cycles and the keeper not before 3 (the ball seen now
+    or slow: trapped within the kickable area after five cycles' decay), NORMAL at 3 against
+    2 (the ball seen within a cycle or slow); else, with the next ball out of sight (farther
+    than 2.5 m, or near the keeper), WIDE / NORMAL when it reaches it in 4 / 3 or more
+    cycles and the next ball lies more than half the NORMAL / NARROW width less 3 deg beyond
+    the neck's reach; else NORMAL beyond 10 cycles, View_Synch (NARROW) within 6, and
+    nothing (the View_Tactical width) between. Returns (view or -1, the next ball in sight,
+    the ball safe)."""
+    self_min, opp_min = state[AV_SELF_MIN], state[AV_OPP_MIN]
+    bx, by = state[AWM_BX] + state[AWM_BVX], state[AWM_BY] + state[AWM_BVY]
+    safety = True
+    visible = False
+    if math.hypot(bx - mx, by - my) < VISIBLE_DISTANCE - 0.5:
+        visible = True
+        if opp_min <= 1.0:
+            safety = False
+            visible = False
+        elif state[AK_KNOWN] > 0.0 and state[AK_POS_COUNT] <= NEAREST_OPPONENT_COUNT and \
+                math.hypot(bx - state[AK_X] - state[AK_VX], by - state[AK_Y] - state[AK_VY]) < \
+                KICKABLE_AREA + 0.3:
+            safety = False
+            visible = False
+    angle_diff = abs(normalize_deg(direction_deg(bx - mx, by - my) - next_body)) - NECK_RANGE
+    trap = math.hypot(state[AWM_BVX], state[AWM_BVY]) * TRAP_DECAY
+    seen = state[AV_BALL_COUNT]
+    if self_min == 4.0 and opp_min >= 3.0 and (seen == 0.0 or trap < KICKABLE_AREA):
+        return WIDE, visible, safety
+    if self_min == 3.0 and opp_min >= 2.0 and (seen <= 1.0 or trap < KICKABLE_AREA):
+        return NORMAL, visible, safety
+    if not visible and self_min >= 4.0 and angle_diff > 0.5 * SYNCH_CONE[NORMAL] - 3.0:
+        return WIDE, visible, safety
+    if not visible and self_min >= 3.0 and angle_diff > 0.5 * SYNCH_CONE[NARROW] - 3.0:
+        return NORMAL, visible, safety
+    if self_min > 10.0:
+        return NORMAL, visible, safety
+    if self_min <= 6.0:
+        return NARROW, visible, safety
+    return -1, visible, safety
+
+
+@kernel
+def shoot_point_face(state, next_body, mx, my, view, view_now):
+    """``doTurnNeckToShootPoint`` (neck_offensive_intercept_neck.cpp:283-340): with the ball
+    reached within a cycle and the attacker within 30 m of the goal, the target of the best
+    shoot course from the ball's next position (ShootGenerator for a ball not yet kickable,
+    shoot_generator.cpp:119-145, 240-246), when a see comes next cycle, the neck can bring
+    it into the cone less 10 deg (``queuedNextCanSeeWithTurnNeck``, which compares with the
+    whole width) and this cycle's see did not already hold it that far inside. Returns the
+    face, or NaN when the branch does not apply."""
+    a = ATTACKER
+    if state[AV_SELF_MIN] > 1.0 or math.hypot(PITCH_HALF_LENGTH - state[a + PX],
+                                              state[a + PY]) > SHOOT_CONSIDER_DISTANCE:
+        return math.nan
+    if state[AV_SINCE_SEE] + 1.0 < SYNCH_INTERVAL[view]:
+        return math.nan
+    seen = state.copy()
+    attacker_believed_state(state, seen)
+    believed_keeper(state, seen)
+    seen[BX] += seen[BVX]
+    seen[BY] += seen[BVY]
+    score, tx, ty, _, _ = best_shot_from(seen, a, ARRIVING_ONE_KICK_SPEED)
+    if score == NOT_FOUND:
+        return math.nan
+    rel = normalize_deg(direction_deg(tx - mx, ty - my) - next_body)
+    if abs(rel) > NECK_RANGE + SYNCH_CONE[view] - SHOOT_POINT_BUFFER:
+        return math.nan
+    if state[AV_SAW] > 0.0:
+        now = direction_deg(tx - state[a + PX], ty - state[a + PY])
+        if abs(normalize_deg(now - state[AV_FACE])) < 0.5 * SYNCH_CONE[view_now] - \
+                SHOOT_POINT_BUFFER:
+            return math.nan
+    return turn_to_point(state, next_body, mx, my, view, tx, ty)
+
+
+@kernel
+def intercept_look(state, next_body, tactical):
+    """Neck_OffensiveInterceptNeck (neck_offensive_intercept_neck.cpp:64-275), after
+    Bhv_BasicMove's Body_Intercept: sets the view (with a see) and the face of the next see.
+    In its order: a keeper the attacker believes can kick the ball, ball and keeper
+    (the View_Tactical width); the shoot point (that width); then, with the view of
+    :func:`intercept_view`: a fast ball reached in 5 cycles, the ball; the next ball near
+    the goal (x > 34, |y| < 17) in sight or seen within a cycle and safe, the goalie
+    (Neck_TurnToGoalieOrScan, -1 near the goal's corners); the ball seen within a cycle,
+    Neck_TurnToLowConfTeammate, which with no teammate scans the field; else ball-or-scan
+    (-1 when it reaches the ball within 5 cycles, not seen for 2, with a wide or normal view
+    queued or its velocity not seen for 2)."""
+    a = ATTACKER
+    mx, my = state[a + PX] + state[a + PVX], state[a + PY] + state[a + PVY]
+    view_now = int(state[AWM_VIEW])
+    if state[AV_SAW] > 0.0:
+        state[AWM_VIEW] = tactical
+    queued = int(state[AWM_VIEW])
+    if keeper_kickable_belief(state):
+        state[AV_FACE] = normalize_deg(turn_to_ball_and_keeper(state, next_body, mx, my, queued))
+        return
+    view, visible, safety = intercept_view(state, next_body, mx, my)
+    face = shoot_point_face(state, next_body, mx, my, queued, view_now)
+    if not math.isnan(face):
+        state[AV_FACE] = normalize_deg(face)
+        return
+    if view >= 0 and state[AV_SAW] > 0.0:
+        state[AWM_VIEW] = view
+    width = int(state[AWM_VIEW])
+    bx, by = state[AWM_BX] + state[AWM_BVX], state[AWM_BY] + state[AWM_BVY]
+    trap = math.hypot(state[AWM_BVX], state[AWM_BVY]) * TRAP_DECAY
+    if state[AV_SELF_MIN] == 5.0 and trap > FAST_TRAP_RATE * KICKABLE_AREA:
+        face = turn_to_ball(state, next_body, mx, my, width)
+    elif bx > INTERCEPT_GOALIE_X and abs(by) < INTERCEPT_GOALIE_Y and (
+            visible or (state[AV_BALL_COUNT] <= 1.0 and safety)):
+        threshold = 0.0
+        if math.hypot(PITCH_HALF_LENGTH - bx, by) < GOALIE_LOOK_NEAR and \
+                bx > PITCH_HALF_LENGTH - 7.0 and abs(by) > GOAL_HALF_WIDTH + 3.0:
+            threshold = -1.0
+        face = turn_to_goalie_or_scan(state, next_body, mx, my, width, threshold)
+    elif state[AV_BALL_COUNT] <= 1.0:
+        face = scan(state, next_body, mx, my, width)
+    else:
+        threshold = 0.0
+        if state[AV_SELF_MIN] <= 5.0 and (queued != NARROW or state[AV_BALL_VEL_COUNT] >= 2.0):
+            threshold = -1.0
+        face = turn_to_ball_or_scan(state, next_body, mx, my, width, threshold)
+    state[AV_FACE] = normalize_deg(face)
 
 
 @kernel
@@ -506,14 +704,18 @@ def own_kick(state, command):
 
 
 @kernel
-def look(state, decision, next_body, tactical):
+def look(state, decision, next_body, tactical, intercept_neck):
     """After the decision: the view for the next cycles (changed only in a cycle with a see)
-    and the face of the next see."""
+    and the face of the next see; an intercept decision by :func:`intercept_look` when
+    ``intercept_neck`` (``TrialRules.intercept_neck``)."""
     if state[AWM_LOST] > 0.0:
         # searching for the ball: View_Tactical's WIDE view along the body
         if state[AV_SAW] > 0.0:
             state[AWM_VIEW] = tactical
         state[AV_FACE] = next_body
+        return
+    if decision == INTERCEPT and intercept_neck:
+        intercept_look(state, next_body, tactical)
         return
     if state[AV_SAW] > 0.0:
         state[AWM_VIEW] = requested_view(state, decision, tactical)

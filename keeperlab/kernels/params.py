@@ -12,6 +12,7 @@ CARRY_BODY_ANGLE = 8  # 1.0: players keep their body angle across trials, as pla
 PERCEPTION = 9  # what the agents decide on: PERCEPTION_FULL, _QUANTISED, _WORLD or _LIBRCSC
 AGENT_NOOPS = 10  # cycles at a trial's start in which an HFO agent keeper sends no command
 OPPONENT_CONTROL = 11  # 1.0: a believed kickable opponent stops the believed ball (librcsc)
-PARAMS_SIZE = 12
+INTERCEPT_NECK = 12  # 1.0: the intercepting attacker's Neck_OffensiveInterceptNeck and view
+PARAMS_SIZE = 13
 
 PERCEPTION_FULL, PERCEPTION_QUANTISED, PERCEPTION_WORLD, PERCEPTION_LIBRCSC = 0, 1, 2, 3

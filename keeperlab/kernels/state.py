@@ -112,8 +112,11 @@ AV_FACE = _AK + 13  # deg, global: where the next see's cone points (body + neck
 AV_SINCE_SEE = _AK + 14  # cycles since the last see
 AV_SAW = _AK + 15  # 1 when this cycle had a see
 AV_BALL_COUNT = _AK + 16  # the attacker's ball posCount: cycles since it saw or felt the ball
+AV_BALL_VEL_COUNT = _AK + 17  # cycles since it saw the ball's velocity (seenVelCount)
+AV_SELF_MIN = _AK + 18  # its interception table of this decision: its own reach cycle
+AV_OPP_MIN = _AK + 19  # and the keeper's (set by the intercept decision, read by its neck)
 COUNT_CAP = 1000.0  # librcsc's counts stop here
-DIR_COUNT = _AK + 17  # 72 bins of 5 deg: cycles since each direction was in the cone
+DIR_COUNT = _AK + 20  # 72 bins of 5 deg: cycles since each direction was in the cone
 N_DIR_BINS = 72
 
 STATE_SIZE = DIR_COUNT + N_DIR_BINS

@@ -31,6 +31,8 @@ from .referee import IN_GAME, analyse, reset_field
 from .skills import turn_to_angle, update_recover_mode
 from .state import (
     ATTACKER,
+    AV_OPP_MIN,
+    AV_SELF_MIN,
     AWM_BX,
     AWM_BY,
     AWM_LOST,
@@ -117,10 +119,11 @@ def decide(state, rules, behaviour, commands):
                 believed_keeper(state, seen)
             decision = attacker_command(seen, commands[0])
             state[INTENTION:INTENTION + N_INTENTION] = seen[INTENTION:INTENTION + N_INTENTION]
+            state[AV_SELF_MIN], state[AV_OPP_MIN] = seen[AV_SELF_MIN], seen[AV_OPP_MIN]
         if mode == rp.PERCEPTION_LIBRCSC:
             own_kick(state, commands[0])
             look(state, decision, next_body_after(state, commands[0]),
-                 attacker_view_width(state))
+                 attacker_view_width(state), rules[rp.INTERCEPT_NECK] > 0.0)
         believed_state(state, seen)
         path = keeper_command(seen, rules, behaviour, commands[1], table)
         choose_view(state, seen, commands[1], behaviour == BEHAVIOUR_AGENT2D, table)

@@ -74,6 +74,7 @@ from .state import (
     AK_Y,
     ATTACKER,
     AV_BALL_COUNT,
+    AV_BALL_VEL_COUNT,
     AWM_BVX,
     AWM_BVY,
     AWM_BX,
@@ -349,8 +350,12 @@ def attacker_sees_ball(state, see, cone_dir, half):
     """The attacker's belief of the ball after this cycle, with a see (``see``) through a cone
     of half-width ``half`` pointing at ``cone_dir`` (deg) or none: seen within 3 m or in the
     cone, quantised; a ghost twice is forgotten; else predicted. Its ball count
-    (``AV_BALL_COUNT``) counts the cycles since it was seen. True when seen."""
+    (``AV_BALL_COUNT``) counts the cycles since it was seen, ``AV_BALL_VEL_COUNT`` those since
+    its velocity was (BallObject's seenVelCount: 0 for a seen velocity, 1 for one from the
+    change of position, ball_object.cpp:425-442, world_model.cpp estimateBallVelByPosDiff).
+    True when seen."""
     state[AV_BALL_COUNT] = min(COUNT_CAP, state[AV_BALL_COUNT] + 1.0)
+    state[AV_BALL_VEL_COUNT] = min(COUNT_CAP, state[AV_BALL_VEL_COUNT] + 1.0)
     a = ATTACKER
     ax, ay = state[a + PX], state[a + PY]
     true_d = math.hypot(state[BX] - ax, state[BY] - ay)
@@ -360,9 +365,11 @@ def attacker_sees_ball(state, see, cone_dir, half):
         if true_d < VELOCITY_NEAR and true_off < half:
             vx, vy = _seen_velocity(ax, ay, state[a + PVX], state[a + PVY], state[BX], state[BY],
                                     state[BVX], state[BVY])
+            state[AV_BALL_VEL_COUNT] = 0.0
         elif true_d < CLOSE_VELOCITY and state[AWM_MISSES] == 0.0 and state[AWM_LOST] == 0.0:
             vx = (bx - state[AWM_BX]) * BALL_DECAY_BELIEF
             vy = (by - state[AWM_BY]) * BALL_DECAY_BELIEF
+            state[AV_BALL_VEL_COUNT] = 1.0  # estimateBallVelByPosDiff's vel_count
         else:
             vx, vy = state[AWM_BVX] * BALL_DECAY_BELIEF, state[AWM_BVY] * BALL_DECAY_BELIEF
         state[AWM_BX], state[AWM_BY], state[AWM_BVX], state[AWM_BVY] = bx, by, vx, vy
