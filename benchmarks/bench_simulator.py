@@ -50,6 +50,7 @@ FIDELITY = {
     "the attacker on the keeper's true state": {"perception": "world"},
     "world models without the kickable-opponent effect": {"opponent_control": False},
     "both agents' world models (default)": {},
+    "with the attacker's intercept neck (an option)": {"intercept_neck": True},
 }
 DEFAULT = "both agents' world models (default)"
 

@@ -736,8 +736,9 @@ def report_markdown(result, provenance, blocks, figures="figures"):
         f"The duel: a trial's first cycle with the ball kickable for the attacker and the "
         f"keeper within {DUEL_DISTANCE:g} m of it. The last column plays each of the real "
         f"server's duel states to the trial's end {DUEL_REPEATS} times in the simulator (both "
-        "players starting from a belief equal to the state): against the simulator's own "
-        "duels, it separates a gap in how the duel is reached from a gap in how it is played.",
+        "players starting from having seen the cycle before exactly; docs/modelling.md, "
+        "*Reference data and validation*): against the simulator's own duels, it separates a "
+        "gap in how the duel is reached from a gap in how it is played.",
         "",
         _table(result["duels"]),
         "## One-step physics", "",

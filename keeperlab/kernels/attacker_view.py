@@ -35,8 +35,10 @@ decides on its world model. This module keeps the part of it that decides duels:
 
 Simplified *[I]*: the 20-40 m band where velocity comes with probability is taken as
 beyond 20 m; a felt keeper that matches no belief updates the keeper's belief (librcsc makes
-it an unknown player); Neck_OffensiveInterceptNeck is its goalie-or-scan branch near the goal
-and ball-or-scan elsewhere, without its own view rules. Global frame, metres, degrees.
+it an unknown player); by default Neck_OffensiveInterceptNeck is its goalie-or-scan branch
+near the goal and ball-or-scan elsewhere, without its own view rules, and in full
+(:func:`intercept_look`) with ``TrialRules(intercept_neck=True)``; the wide view's pitch-edge
+scan is left out. Global frame, metres, degrees.
 """
 
 import math
@@ -360,8 +362,9 @@ def _pitch_ok(mx, my, angle, width):
 def scan_field(state, next_body, mx, my, view, pitch):
     """Neck_ScanField::calcAngleDefault (neck_scan_field.cpp:166-339): the face whose cone
     covers the stalest directions, first best of 38 faces 5 deg apart, passing the pitch
-    test when ``pitch``; the next body when none does. (The wide view's pitch-edge rule and
-    the player scan, which needs 22 players, never apply here.)"""
+    test when ``pitch``; the next body when none does. (The player scan needs 22 players and
+    never applies; the wide view's pitch-edge rule, which only the intercept neck option's
+    WIDE views could reach, is left out.)"""
     width = SYNCH_CONE[view]
     size = SCAN_WINDOW[view]
     left = next_body - NECK_RANGE - 0.5 * width
