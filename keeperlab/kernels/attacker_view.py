@@ -477,8 +477,9 @@ def neck_face(state, decision, next_body, view):
     - holding, turning forward: Neck_ScanField (bhv_chain_action.cpp:301, 421);
     - a step of the dribble intention: Neck_TurnToBallOrScan(0) (bhv_normal_dribble.cpp:304);
     - intercepting with the next ball near the goal (x > 34, |y| < 17): the goalie
-      (Neck_OffensiveInterceptNeck, :217-241), else ball-or-scan; moving: ball-or-scan
-      (bhv_basic_move.cpp:121-128)."""
+      (Neck_OffensiveInterceptNeck, :217-241), else ball-or-scan (:func:`intercept_look`
+      has the whole of it, as an option); moving: the ball while it believes the keeper can
+      kick it within 18 m, else ball-or-scan (bhv_basic_move.cpp:121-128)."""
     a = ATTACKER
     mx, my = state[a + PX] + state[a + PVX], state[a + PY] + state[a + PVY]
     if decision == SHOOT:
@@ -492,6 +493,10 @@ def neck_face(state, decision, next_body, view):
         return scan(state, next_body, mx, my, view)
     if decision == HOLD or decision == TURN:
         return scan(state, next_body, mx, my, view)
+    if decision == INTERCEPT:
+        bx, by = state[AWM_BX] + state[AWM_BVX], state[AWM_BY] + state[AWM_BVY]
+        if bx > INTERCEPT_GOALIE_X and abs(by) < INTERCEPT_GOALIE_Y:
+            return turn_to_goalie_or_scan(state, next_body, mx, my, view, 0.0)
     if decision == GO_TO and keeper_kickable_belief(state):
         bx, by = state[AWM_BX], state[AWM_BY]
         if math.hypot(bx - state[a + PX], by - state[a + PY]) < GO_TO_LOOK_BALL_DISTANCE:
