@@ -610,7 +610,7 @@ def self_pass_goalie_first(state, p, tx, ty, step):
     tackling) fit into ``step``. Goalies more than 4 m behind the kick are ignored."""
     k = KEEPER
     gx, gy = state[k + PX], state[k + PY]
-    # where it was last seen, not where it is believed now (``seenPos``, :604-606); the two
+    # where it was last seen, not where it is believed now (``seenPos``, :613-615); the two
     # are one while it is seen every cycle, and always with the "world" perception
     sx, sy = gx, gy
     if state[AK_KNOWN] > 0.0 and state[AK_POS_COUNT] > 0.0:
