@@ -43,6 +43,8 @@ scan is left out. Global frame, metres, degrees.
 
 import math
 
+import numpy as np
+
 from ..constants import (
     BALL_DECAY,
     BALL_SPEED_MAX,
@@ -604,7 +606,7 @@ def shoot_point_face(state, next_body, mx, my, view, view_now):
         return math.nan
     if state[AV_SINCE_SEE] + 1.0 < SYNCH_INTERVAL[view]:
         return math.nan
-    seen = state.copy()
+    seen = np.empty_like(state)  # attacker_believed_state fills it
     attacker_believed_state(state, seen)
     believed_keeper(state, seen)
     seen[BX] += seen[BVX]
