@@ -19,7 +19,10 @@ kick-miss mark and the last kick aimed from its sub-target, which changed every 
 trials; then SelfPassGenerator's goalie check from its last seen position with its range
 widened by the position count, doTurnToForward's stale-goalie margin and three new
 attacker-view slots, which changed the "librcsc" perception's trials and the Sarsa runs and
-left the others as they were but for their trace hashes); ``tests/test_golden.py``
+left the others as they were but for their trace hashes; then every vector length computed
+as rcssserver and librcsc compute it, sqrt(x * x + y * y) instead of the C library's hypot,
+whose last bits differ: every trial's state from the first such difference on);
+``tests/test_golden.py``
 compares the current code against it.
 
     python tests/golden.py    # rewrite tests/data/golden_decisions.json (only on purpose)

@@ -56,7 +56,7 @@ from ..constants import (
     TACKLE_WIDTH,
 )
 from . import commands as cmd
-from .geometry import direction_deg, normalize_deg, unit_deg
+from .geometry import direction_deg, norm, normalize_deg, unit_deg
 from .intercept import (
     ball_rest_position,
     ball_travel_factor,
@@ -234,7 +234,7 @@ def kick_to_velocity(state, p, vx, vy, command):
     rate = kick_power_rate(state, p)
     ax = vx - state[BVX]
     ay = vy - state[BVY]
-    power = math.hypot(ax, ay) / rate if rate > 0.0 else 0.0
+    power = norm(ax, ay) / rate if rate > 0.0 else 0.0
     direction = normalize_deg(direction_deg(ax, ay) - state[p + BODY])
     set_command(command, cmd.KICK, min(power, MAX_POWER), direction)
 
@@ -289,11 +289,11 @@ def goalie_catch_along(state, p, ux, uy, speed, length):
         return 0  # FieldAnalyzer::estimate_min_reach_cycle: behind the start
     min_cycle = max(1, int(math.floor(abs(-gx * uy + gy * ux) / PLAYER_REAL_SPEED_MAX)))
     reach_step = int(math.ceil(ball_cycles_to_travel(speed, length)))
-    noise = SHOOT_GOALIE_SEEN_NOISE * math.hypot(state[k + PX] - state[p + PX],
+    noise = SHOOT_GOALIE_SEEN_NOISE * norm(state[k + PX] - state[p + PX],
                                                  state[k + PY] - state[p + PY])
     gvx = state[k + PVX]
     gvy = state[k + PVY]
-    gspeed = math.hypot(gvx, gvy)
+    gspeed = norm(gvx, gvy)
     pos_count = max(0.0, state[AK_POS_COUNT])  # cycles since the attacker saw the goalie
     maybe = 0
     for cycle in range(min_cycle, reach_step):
@@ -307,7 +307,7 @@ def goalie_catch_along(state, p, ux, uy, speed, length):
         f = player_travel_factor(cycle)
         ix = state[k + PX] + gvx * f
         iy = state[k + PY] + gvy * f
-        target_dist = math.hypot(bx - ix, by - iy)
+        target_dist = norm(bx - ix, by - iy)
         if in_area:
             target_dist -= noise
         if target_dist - control - SHOOT_GOALIE_BUFFER < 0.001:
@@ -351,8 +351,8 @@ def ball_cycles_to_travel(speed, length):
 def shoot_targets_y(state):
     """y of the 25 targets between the posts, each post narrowed by min(1.5, 0.6 + 0.042 x
     distance from the ball to that post)."""
-    d_left = math.hypot(PITCH_HALF_LENGTH - state[BX], -GOAL_HALF_WIDTH - state[BY])
-    d_right = math.hypot(PITCH_HALF_LENGTH - state[BX], GOAL_HALF_WIDTH - state[BY])
+    d_left = norm(PITCH_HALF_LENGTH - state[BX], -GOAL_HALF_WIDTH - state[BY])
+    d_right = norm(PITCH_HALF_LENGTH - state[BX], GOAL_HALF_WIDTH - state[BY])
     lo = -GOAL_HALF_WIDTH + min(1.5, 0.6 + 0.042 * d_left)
     hi = GOAL_HALF_WIDTH - min(1.5, 0.6 + 0.042 * d_right)
     ys = np.empty(SHOOT_TARGETS)
@@ -406,7 +406,7 @@ def best_shot_from(state, p, one_step_speed):
     bounds = np.empty(SHOOT_TARGETS)
     for i in range(SHOOT_TARGETS):
         ty = ys[i]
-        length = math.hypot(tx - state[BX], ty - state[BY])
+        length = norm(tx - state[BX], ty - state[BY])
         angle = direction_deg(tx - state[BX], ty - state[BY])
         lengths[i], angles[i] = length, angle
         delta = abs(normalize_deg(angle - goalie_dir))
@@ -468,7 +468,7 @@ def do_shoot(state, p, command):
     """``SamplePlayer::doShoot``: the best course, kicked at once when one kick gives 99 % of
     its speed (at the one-kick maximum), otherwise with ``Body_SmartKick`` in up to three
     kicks (bhv_strict_check_shoot.cpp:54-137). True when a kick was sent."""
-    if math.hypot(PITCH_HALF_LENGTH - state[p + PX], state[p + PY]) > SHOOT_RANGE:
+    if norm(PITCH_HALF_LENGTH - state[p + PX], state[p + PY]) > SHOOT_RANGE:
         return False
     score, tx, ty, speed, one = best_shot(state, p)
     if score == NOT_FOUND:
@@ -549,8 +549,8 @@ def _goalie_in_time(state, n_dash, bonus, step, dx, dy, control, back_dash, stal
         n_turn = stale_turns
     else:
         n_turn = predict_player_turn_cycle(state[k + BODY],
-                                           math.hypot(state[k + PVX], state[k + PVY]),
-                                           math.hypot(dx, dy), direction_deg(dx, dy), control,
+                                           norm(state[k + PVX], state[k + PVY]),
+                                           norm(dx, dy), direction_deg(dx, dy), control,
                                            back_dash)
     n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
     return n_step - bonus <= step
@@ -568,18 +568,18 @@ def short_dribble_goalie_first(state, p, tx, ty, step):
     ignored."""
     k = KEEPER
     gx, gy = state[k + PX], state[k + PY]
-    if math.hypot(gx - state[p + PX], gy - state[p + PY]) > DRIBBLE_OPPONENT_RANGE:
+    if norm(gx - state[p + PX], gy - state[p + PY]) > DRIBBLE_OPPONENT_RANGE:
         return False
     kick_x = tx - state[BX]
     kick_y = ty - state[BY]
     if ((gx - state[BX]) * kick_x + (gy - state[BY]) * kick_y) < \
-            DRIBBLE_BEHIND * math.hypot(kick_x, kick_y):
+            DRIBBLE_BEHIND * norm(kick_x, kick_y):
         return False
     control = CATCHABLE_REACH if in_penalty_area(tx, ty) else KICKABLE_AREA
     f = player_travel_factor(step)
     ox = gx + state[k + PVX] * f
     oy = gy + state[k + PVY] * f
-    target_dist = math.hypot(tx - ox, ty - oy)
+    target_dist = norm(tx - ox, ty - oy)
     if target_dist - control < 0.001:
         return True
     n_dash = cycles_to_reach_distance(target_dist - 0.5 * control - 0.2)
@@ -593,7 +593,7 @@ def short_dribble_goalie_first(state, p, tx, ty, step):
     # a goalie seen cycles ago may be nearer: up to 8 count cycles ahead of the kick, 4
     # otherwise (short_dribble_generator.cpp:820-827)
     ahead = ((gx - state[BX]) * kick_x + (gy - state[BY]) * kick_y) > \
-        DRIBBLE_AHEAD * math.hypot(kick_x, kick_y)
+        DRIBBLE_AHEAD * norm(kick_x, kick_y)
     bonus += min(state[AK_POS_COUNT], 8.0 if ahead else 4.0)
     return _goalie_in_time(state, n_dash, bonus, step, tx - ox, ty - oy, control, True, 1)
 
@@ -619,19 +619,19 @@ def self_pass_goalie_first(state, p, tx, ty, step):
     f = player_travel_factor(step)
     ox = sx + state[k + PVX] * f
     oy = sy + state[k + PVY] * f
-    target_dist = math.hypot(tx - ox, ty - oy)
+    target_dist = norm(tx - ox, ty - oy)
     if target_dist > PLAYER_REAL_SPEED_MAX * (step + state[AK_POS_COUNT]) + control:
         return False  # too far to matter (tested first: it needs no trigonometry)
     kick_x = tx - state[BX]
     kick_y = ty - state[BY]
-    kick_d = math.hypot(kick_x, kick_y)
+    kick_d = norm(kick_x, kick_y)
     rel_x = ((sx - state[BX]) * kick_x + (sy - state[BY]) * kick_y) / max(kick_d, 1e-12)
     if rel_x < DRIBBLE_BEHIND:
         return False
     if target_dist - control < 0.001:
         return True
     dash_dist = target_dist - control - 0.2
-    dash_dist -= 0.01 * math.hypot(gx - state[p + PX], gy - state[p + PY])
+    dash_dist -= 0.01 * norm(gx - state[p + PX], gy - state[p + PY])
     n_dash = cycles_to_reach_distance(dash_dist)
     bonus = 0
     if tx < 27.0:
@@ -657,9 +657,9 @@ def goalie_controls_next(state, bx, by, ux, uy):
     control = goalie_control_radius(bx, by)
     nx = state[k + PX] + state[k + PVX]
     ny = state[k + PY] + state[k + PVY]
-    if math.hypot(bx - nx, by - ny) < control + 0.1:
+    if norm(bx - nx, by - ny) < control + 0.1:
         return True
-    return math.hypot(bx - nx - MAX_DASH_ACCEL * ux, by - ny - MAX_DASH_ACCEL * uy) < control
+    return norm(bx - nx - MAX_DASH_ACCEL * ux, by - ny - MAX_DASH_ACCEL * uy) < control
 
 
 @kernel
@@ -681,7 +681,7 @@ def can_shoot_from(state, x, y):
     some direction between the posts (narrowed 0.5 m) at least 20 degrees clear of the
     goalie's hidden cone, whose half-angle is asin(1.2 / its distance) (field_analyzer.cpp:
     565-701)."""
-    if math.hypot(PITCH_HALF_LENGTH - x, y) > SHOOT_CHANCE_DISTANCE:
+    if norm(PITCH_HALF_LENGTH - x, y) > SHOOT_CHANCE_DISTANCE:
         return False
     k = KEEPER
     half = GOAL_HALF_WIDTH - SHOOT_CHANCE_POST_MARGIN
@@ -697,7 +697,7 @@ def can_shoot_from(state, x, y):
         return True
     if lo > -SHOOT_CHANCE_CLEAR_ANGLE and hi < SHOOT_CHANCE_CLEAR_ANGLE:
         return False
-    dk = math.hypot(state[k + PX] - x, state[k + PY] - y)
+    dk = norm(state[k + PX] - x, state[k + PY] - y)
     cone = math.degrees(math.asin(min(1.0, GOALIE_HIDDEN_HALF_WIDTH / max(dk, 1e-9))))
     clear = cone + SHOOT_CHANCE_CLEAR_ANGLE
     return lo <= -clear or hi >= clear
@@ -708,7 +708,7 @@ def state_value(state, x, y):
     """``SampleFieldEvaluator`` of the attacker holding the ball at (x, y): ball x +
     max(0, 40 - distance to the goal) + 10^6 if it can shoot from there + 5 x 10^5 for the
     holder being the player itself (sample_field_evaluator.cpp:100-214)."""
-    value = x + max(0.0, GOAL_VALUE_RADIUS - math.hypot(PITCH_HALF_LENGTH - x, y))
+    value = x + max(0.0, GOAL_VALUE_RADIUS - norm(PITCH_HALF_LENGTH - x, y))
     if can_shoot_from(state, x, y):
         value += SHOOT_CHANCE_BONUS
     return value + SELF_HOLDER_BONUS
@@ -728,7 +728,7 @@ def _add(out, n, value, vx, vy, tx, ty, turns, dashes, kind):
     out[n, C_TURNS] = turns
     out[n, C_DASHES] = dashes
     out[n, C_KIND] = kind
-    out[n, C_GOAL] = math.hypot(PITCH_HALF_LENGTH - tx, ty)
+    out[n, C_GOAL] = norm(PITCH_HALF_LENGTH - tx, ty)
     return n + 1
 
 
@@ -739,7 +739,7 @@ def short_dribbles(state, p, cache, out, n):
     body; rows appended to ``out`` from ``n``. Returns the new count."""
     rate = kick_power_rate(state, p)
     body = state[p + BODY]
-    slowed = math.hypot(state[p + PVX], state[p + PVY]) * PLAYER_DECAY  # after the kick cycle
+    slowed = norm(state[p + PVX], state[p + PVY]) * PLAYER_DECAY  # after the kick cycle
     for i in range(DRIBBLE_DIRECTIONS):
         offset = 360.0 * i / DRIBBLE_DIRECTIONS
         angle = normalize_deg(body + offset)
@@ -767,10 +767,10 @@ def short_dribbles(state, p, cache, out, n):
                 continue
             cycles = 1 + turns + dashes
             vx, vy = kick_velocity_to(state, tx, ty, cycles)
-            kick = math.hypot(vx - state[BVX], vy - state[BVY])
-            if kick > rate * MAX_POWER or kick > BALL_ACCEL_MAX or math.hypot(vx, vy) > BALL_SPEED_MAX:
+            kick = norm(vx - state[BVX], vy - state[BVY])
+            if kick > rate * MAX_POWER or kick > BALL_ACCEL_MAX or norm(vx, vy) > BALL_SPEED_MAX:
                 continue
-            next_gap = math.hypot(state[BX] + vx - cache[0, 0], state[BY] + vy - cache[0, 1])
+            next_gap = norm(state[BX] + vx - cache[0, 0], state[BY] + vy - cache[0, 1])
             if next_gap < KICK_COLLISION_DISTANCE:
                 continue
             if short_dribble_goalie_first(state, p, tx, ty, cycles):
@@ -787,7 +787,7 @@ def self_passes(state, p, cache, out, n):
     rows appended to ``out`` from ``n``. Returns the new count."""
     accel_max = kick_accel_max(state, p)
     body = state[p + BODY]
-    slowed = math.hypot(state[p + PVX], state[p + PVY]) * PLAYER_DECAY
+    slowed = norm(state[p + PVX], state[p + PVY]) * PLAYER_DECAY
     x = state[BX]
     max_dash = 13 if x < 10.0 else (15 if x < 20.0 else SELF_PASS_MAX_DASH)
     max_turn = MAX_MOMENT / (1.0 + INERTIA_MOMENT * slowed)
@@ -815,10 +815,10 @@ def self_passes(state, p, cache, out, n):
             ty = cache[turns + dashes, 1]
             cycles = 1 + turns + dashes
             vx, vy = kick_velocity_to(state, tx, ty, cycles)
-            first = math.hypot(vx, vy)
+            first = norm(vx, vy)
             # each test only when the ones before it pass
             if (first <= max_speed_along(state[BVX], state[BVY], accel_max, vx / first, vy / first)
-                    and math.hypot(state[BX] + vx - cache[0, 0],
+                    and norm(state[BX] + vx - cache[0, 0],
                                    state[BY] + vy - cache[0, 1]) >= KICK_COLLISION_DISTANCE
                     and not goalie_controls_next(state, state[BX] + vx, state[BY] + vy, gux, guy)
                     and not self_pass_goalie_first(state, p, tx, ty, cycles)):
@@ -910,8 +910,8 @@ def keep_point_score(state, x, y):
     the edge of the kickable area is not safe."""
     a = ATTACKER
     score = HOLD_SAFE - _goalie_threat(state, x, y)
-    if math.hypot(x - state[BX], y - state[BY]) > HOLD_LONG_MOVE * KICKABLE_AREA:
-        d = math.hypot(x - state[a + PX] - state[a + PVX], y - state[a + PY] - state[a + PVY])
+    if norm(x - state[BX], y - state[BY]) > HOLD_LONG_MOVE * KICKABLE_AREA:
+        d = norm(x - state[a + PX] - state[a + PVX], y - state[a + PY] - state[a + PVY])
         score *= 1.0 - 0.5 * max(0.0, (d - (KICKABLE_AREA - HOLD_KEEP_BUFFER)) / HOLD_KEEP_BUFFER)
     return score
 
@@ -926,7 +926,7 @@ def _goalie_threat(state, x, y):
     than tackle distance + 2.05 m from the ball or tackling."""
     k = KEEPER
     score = 0.0
-    if math.hypot(state[k + PX] - state[BX], state[k + PY] - state[BY]) > HOLD_OPPONENT_RANGE:
+    if norm(state[k + PX] - state[BX], state[k + PY] - state[BY]) > HOLD_OPPONENT_RANGE:
         return score
     if state[k + FROZEN] > 0.0:
         return score
@@ -935,7 +935,7 @@ def _goalie_threat(state, x, y):
     nx = state[k + PX] + state[k + PVX]
     ny = state[k + PY] + state[k + PVY]
     control = CATCHABLE_REACH if (in_penalty_area(nx, ny) and in_penalty_area(x, y)) else KICKABLE_AREA
-    d = math.hypot(x - nx, y - ny)
+    d = norm(x - nx, y - ny)
     if d < 0.5 * control:
         score += 100.0
     elif d < control + 0.1:
@@ -946,7 +946,7 @@ def _goalie_threat(state, x, y):
     # attacker's next position (body_hold_ball2008.cpp:604-617)
     if state[AK_BODY_COUNT] == 0.0:
         body = state[k + BODY]
-    elif state[AK_VEL_COUNT] <= 1.0 and math.hypot(state[k + PVX], state[k + PVY]) > 0.2:
+    elif state[AK_VEL_COUNT] <= 1.0 and norm(state[k + PVX], state[k + PVY]) > 0.2:
         body = direction_deg(state[k + PVX], state[k + PVY])
     else:
         body = direction_deg(state[ATTACKER + PX] + state[ATTACKER + PVX] - nx,
@@ -961,7 +961,7 @@ def _goalie_threat(state, x, y):
     if along > 0.0 and 1.0 - ((along / TACKLE_DIST) ** 6 + (abs(across) / TACKLE_WIDTH) ** 6) > 0.7:
         score += 30.0
     if abs(across) < control and along > 0.0 and (
-            along < MAX_DASH_ACCEL or math.hypot(along - MAX_DASH_ACCEL, across) < control + 0.1):
+            along < MAX_DASH_ACCEL or norm(along - MAX_DASH_ACCEL, across) < control + 0.1):
         score += 20.0
     elif abs(across) < 0.7 * TACKLE_WIDTH and along > 0.0 and along - MAX_DASH_ACCEL < TACKLE_DIST - 0.25:
         score += 10.0
@@ -979,12 +979,12 @@ def hold_ball(state, p, command):
     my = state[p + PY] + state[p + PVY]
     bnx = state[BX] + state[BVX]
     bny = state[BY] + state[BVY]
-    ball_speed = math.hypot(state[BVX], state[BVY])
-    my_speed = math.hypot(state[p + PVX], state[p + PVY])
+    ball_speed = norm(state[BVX], state[BVY])
+    my_speed = norm(state[p + PVX], state[p + PVY])
     margin = KICKABLE_AREA - my_speed * PLAYER_RAND - ball_speed * BALL_RAND - 0.15
     if abs(bnx) <= PITCH_HALF_LENGTH - HOLD_PITCH_MARGIN and \
             abs(bny) <= PITCH_HALF_WIDTH - HOLD_PITCH_MARGIN and \
-            math.hypot(bnx - mx, bny - my) <= margin:
+            norm(bnx - mx, bny - my) <= margin:
         fx = state[p + PX] + state[p + PVX] / (1.0 - PLAYER_DECAY)
         fy = state[p + PY] + state[p + PVY] / (1.0 - PLAYER_DECAY)
         face = direction_deg(HOLD_FACE_X - fx, -fy)
@@ -999,7 +999,7 @@ def hold_ball(state, p, command):
     fy = my + HOLD_FRONT * uy
     if abs(fx) <= PITCH_HALF_LENGTH - HOLD_PITCH_MARGIN and \
             abs(fy) <= PITCH_HALF_WIDTH - HOLD_PITCH_MARGIN and \
-            math.hypot(fx - state[BX] - state[BVX], fy - state[BY] - state[BVY]) <= accel_max and \
+            norm(fx - state[BX] - state[BVX], fy - state[BY] - state[BVY]) <= accel_max and \
             keep_point_score(state, fx, fy) >= HOLD_SAFE:
         kick_to_velocity(state, p, fx - state[BX], fy - state[BY], command)
         return
@@ -1008,7 +1008,7 @@ def hold_ball(state, p, command):
     best_y = 0.0
     # the kick noise scale of the present ball (createKeepPoints, :232-244): its angle off
     # the body and its distance into the kickable margin, and its speed
-    ball_dist = math.hypot(state[BX] - state[p + PX], state[BY] - state[p + PY])
+    ball_dist = norm(state[BX] - state[p + PX], state[BY] - state[p + PY])
     dir_rate = abs(normalize_deg(direction_deg(state[BX] - state[p + PX], state[BY] - state[p + PY])
                                  - state[p + BODY])) / 180.0
     dist_rate = (ball_dist - PLAYER_SIZE - BALL_SIZE) / KICKABLE_MARGIN
@@ -1024,8 +1024,8 @@ def hold_ball(state, p, command):
             if abs(x) >= PITCH_HALF_LENGTH - HOLD_PITCH_MARGIN or \
                     abs(y) >= PITCH_HALF_WIDTH - HOLD_PITCH_MARGIN:
                 continue
-            move = math.hypot(x - state[BX], y - state[BY])
-            accel = math.hypot(x - state[BX] - state[BVX], y - state[BY] - state[BVY])
+            move = norm(x - state[BX], y - state[BY])
+            accel = norm(x - state[BX] - state[BVX], y - state[BY] - state[BVY])
             if accel > accel_max:
                 continue
             rate = kick_rate_at(radius, normalize_deg(angle - state[p + BODY]))
@@ -1038,7 +1038,7 @@ def hold_ball(state, p, command):
                 if noise >= KICKABLE_AREA - radius - 0.1:
                     continue
             score = keep_point_score(state, x, y)
-            score += rate * 1000.0 if score >= HOLD_SAFE else math.hypot(x - state[BX],
+            score += rate * 1000.0 if score >= HOLD_SAFE else norm(x - state[BX],
                                                                           y - state[BY])
             if score > best:
                 best, best_x, best_y = score, x, y
@@ -1062,7 +1062,7 @@ def turn_to_forward(state, p, command):
     if abs(normalize_deg(forward - state[p + BODY])) < FORWARD_TURN_ANGLE:
         return False
     # a goalie seen cycles ago may be nearer by its top speed each (up to 3, :390-391)
-    if math.hypot(state[k + PX] - state[p + PX], state[k + PY] - state[p + PY]) - \
+    if norm(state[k + PX] - state[p + PX], state[k + PY] - state[p + PY]) - \
             min(max(state[AK_POS_COUNT], 0.0), 3.0) * PLAYER_REAL_SPEED_MAX < \
             FORWARD_CLEAR_DISTANCE:
         return False
@@ -1070,9 +1070,9 @@ def turn_to_forward(state, p, command):
     face_y = 0.5 * state[p + PY]
     mx = state[p + PX] + state[p + PVX]
     my = state[p + PY] + state[p + PVY]
-    margin = (KICKABLE_AREA - math.hypot(state[p + PVX], state[p + PVY]) * PLAYER_RAND
-              - math.hypot(state[BVX], state[BVY]) * BALL_RAND - 0.2)
-    if math.hypot(state[BX] + state[BVX] - mx, state[BY] + state[BVY] - my) < margin:
+    margin = (KICKABLE_AREA - norm(state[p + PVX], state[p + PVY]) * PLAYER_RAND
+              - norm(state[BVX], state[BVY]) * BALL_RAND - 0.2)
+    if norm(state[BX] + state[BVX] - mx, state[BY] + state[BVY] - my) < margin:
         turn_to_point(state, p, face_x, face_y, command)
         return True
     # getKeepBallVel: around the player's position two cycles ahead
@@ -1088,10 +1088,10 @@ def turn_to_forward(state, p, command):
         x = cx + FORWARD_KEEP_DISTANCE * ux
         y = cy + FORWARD_KEEP_DISTANCE * uy
         vx, vy = kick_velocity_to(state, x, y, 2)
-        if math.hypot(vx - state[BVX], vy - state[BVY]) > accel_max:
+        if norm(vx - state[BVX], vy - state[BVY]) > accel_max:
             continue
-        reach = math.hypot(x - state[k + PX], y - state[k + PY])  # the goalie's distance
-        speed = math.hypot(vx, vy)
+        reach = norm(x - state[k + PX], y - state[k + PY])  # the goalie's distance
+        speed = norm(vx, vy)
         if reach > best_reach + 1e-9 or (abs(reach - best_reach) <= 1e-9 and speed < best_speed):
             best_reach, best_speed, best_vx, best_vy = reach, speed, vx, vy
     if best_reach < 0.0:
@@ -1113,8 +1113,8 @@ def dribble_intention_ends(state, p):
     if state[INT_TURNS] + state[INT_DASHES] <= 0:
         return True
     tx, ty = state[INT_TX], state[INT_TY]
-    if math.hypot(state[BX] - tx, state[BY] - ty) < TARGET_REACHED and \
-            math.hypot(state[p + PX] - tx, state[p + PY] - ty) < TARGET_REACHED:
+    if norm(state[BX] - tx, state[BY] - ty) < TARGET_REACHED and \
+            norm(state[p + PX] - tx, state[p + PY] - ty) < TARGET_REACHED:
         return True
     bnx = state[BX] + state[BVX]
     bny = state[BY] + state[BVY]
@@ -1132,23 +1132,23 @@ def goalie_threatens_dribble(state):
     p = ATTACKER
     bnx = state[BX] + state[BVX]
     bny = state[BY] + state[BVY]
-    to_ball = math.hypot(state[k + PX] - state[BX], state[k + PY] - state[BY])
+    to_ball = norm(state[k + PX] - state[BX], state[k + PY] - state[BY])
     if in_penalty_area(bnx, bny) and to_ball < GOALIE_NEAR_BALL:
         return True
-    if math.hypot(state[k + PX] - state[p + PX], state[k + PY] - state[p + PY]) > 5.0:
+    if norm(state[k + PX] - state[p + PX], state[k + PY] - state[p + PY]) > 5.0:
         return False
     if state[AK_POS_COUNT] > OPPONENT_FRESH:
         return False
     if to_ball < OPPONENT_NEAR_BALL:
         return True
-    if math.hypot(state[k + PX] - bnx, state[k + PY] - bny) >= OPPONENT_NEAR_NEXT_BALL:
+    if norm(state[k + PX] - bnx, state[k + PY] - bny) >= OPPONENT_NEAR_NEXT_BALL:
         return False
     ox = state[k + PX] + state[k + PVX]
     oy = state[k + PY] + state[k + PVY]
-    speed = math.hypot(state[k + PVX], state[k + PVY])
+    speed = norm(state[k + PVX], state[k + PVY])
     if state[AK_BODY_COUNT] > 0.0 and speed <= 0.2:
         # its direction unknown (bhv_normal_dribble.cpp:402-411)
-        return math.hypot(bnx - ox, bny - oy) < OPPONENT_UNKNOWN_CLOSE
+        return norm(bnx - ox, bny - oy) < OPPONENT_UNKNOWN_CLOSE
     if state[AK_BODY_COUNT] == 0.0:
         ux, uy = unit_deg(state[k + BODY])
     else:
@@ -1156,7 +1156,7 @@ def goalie_threatens_dribble(state):
     line = abs(-(bnx - ox) * uy + (bny - oy) * ux)
     if line > OPPONENT_LINE_CLEAR:
         return False
-    return math.hypot(bnx - ox, bny - oy) < OPPONENT_TOO_CLOSE
+    return norm(bnx - ox, bny - oy) < OPPONENT_TOO_CLOSE
 
 
 @kernel
@@ -1172,7 +1172,7 @@ def dribble_step(state, p, command):
         ix = state[p + PX] + state[p + PVX] * f
         iy = state[p + PY] + state[p + PVY] * f
         diff = normalize_deg(direction_deg(tx - ix, ty - iy) - state[p + BODY])
-        if abs(diff) < max(TURN_DONE_MIN, math.degrees(math.atan2(0.5, math.hypot(tx - ix,
+        if abs(diff) < max(TURN_DONE_MIN, math.degrees(math.atan2(0.5, norm(tx - ix,
                                                                              ty - iy)))):
             return False
         set_command(command, cmd.TURN, turn_moment_for(state, p, diff), 0.0)
@@ -1187,7 +1187,7 @@ def dribble_step(state, p, command):
     dy = state[BY] + state[BVY] - my
     rel_x = dx * ux + dy * uy
     rel_y = -dx * uy + dy * ux
-    dist = math.hypot(dx, dy)
+    dist = norm(dx, dy)
     if dist < PLAYER_SIZE + BALL_SIZE or abs(rel_y) > KICKABLE_AREA - 0.1:
         return False
     if state[INT_DASHES] <= 0 and dist > KICKABLE_AREA - 0.15:
@@ -1246,7 +1246,7 @@ def believes_kickable(state, p):
     when the ball stops off the pitch by the first of their reach cycles."""
     if self_kickable(state, p):
         return True
-    distance = math.hypot(state[BX] - state[p + PX], state[BY] - state[p + PY])
+    distance = norm(state[BX] - state[p + PX], state[BY] - state[p + PY])
     if state[AV_BALL_COUNT] > 0.0 or distance >= KICKABLE_AREA - FORCE_KICKABLE_MARGIN:
         return False
     reach = np.empty((INTERCEPT_CANDIDATES, N_FIELDS))

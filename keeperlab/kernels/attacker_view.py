@@ -69,7 +69,7 @@ from .attacker import (
     NOT_FOUND,
     best_shot_from,
 )
-from .geometry import direction_deg, normalize_deg, unit_deg
+from .geometry import direction_deg, norm, normalize_deg, unit_deg
 from .jit import kernel
 from .perception import seen_position
 from .physics import kick_rate_at
@@ -255,7 +255,7 @@ def _seen_keeper(state, x, y, with_motion):
     elif 0.0 < state[AK_POS_COUNT] <= 2.0:
         count = max(1.0, state[AK_SEEN_COUNT])
         vx, vy = (x - state[AK_SEEN_X]) / count, (y - state[AK_SEEN_Y]) / count
-        speed = math.hypot(vx, vy)
+        speed = norm(vx, vy)
         if speed > SEEN_SPEED_MAX:
             vx, vy = vx * SEEN_SPEED_MAX / speed, vy * SEEN_SPEED_MAX / speed
         state[AK_VX], state[AK_VY] = vx * PLAYER_DECAY, vy * PLAYER_DECAY
@@ -268,10 +268,10 @@ def _seen_keeper(state, x, y, with_motion):
         state[AK_BODY_COUNT] = 0.0
     else:
         mx, my = x - state[AK_SEEN_X], y - state[AK_SEEN_Y]
-        if state[AK_SEEN_COUNT] <= 2.0 and math.hypot(mx, my) > BODY_FROM_MOVE:
+        if state[AK_SEEN_COUNT] <= 2.0 and norm(mx, my) > BODY_FROM_MOVE:
             state[AK_BODY] = direction_deg(mx, my)
             state[AK_BODY_COUNT] = max(0.0, state[AK_SEEN_COUNT] - 1.0)
-        elif state[AK_VEL_COUNT] < VEL_VALID and math.hypot(state[AK_VX], state[AK_VY]) > 0.2:
+        elif state[AK_VEL_COUNT] < VEL_VALID and norm(state[AK_VX], state[AK_VY]) > 0.2:
             state[AK_BODY] = direction_deg(state[AK_VX], state[AK_VY])
             state[AK_BODY_COUNT] = state[AK_VEL_COUNT]
     state[AK_X], state[AK_Y] = x, y
@@ -287,7 +287,7 @@ def see_keeper(state, face, width):
     a, k = ATTACKER, KEEPER
     ax, ay = state[a + PX], state[a + PY]
     dx, dy = state[k + PX] - ax, state[k + PY] - ay
-    d = math.hypot(dx, dy)
+    d = norm(dx, dy)
     in_cone = abs(normalize_deg(direction_deg(dx, dy) - face)) < 0.5 * width
     if in_cone:
         x, y = seen_position(ax, ay, state[k + PX], state[k + PY])
@@ -296,8 +296,8 @@ def see_keeper(state, face, width):
     if d <= VISIBLE_DISTANCE:
         x, y = seen_position(ax, ay, state[k + PX], state[k + PY])
         if state[AK_KNOWN] > 0.0:
-            gap = math.hypot(x - state[AK_X], y - state[AK_Y])
-            seen_d = math.hypot(x - ax, y - ay)
+            gap = norm(x - state[AK_X], y - state[AK_Y])
+            seen_d = norm(x - ax, y - ay)
             if gap > FELT_MATCH_RATE * state[AK_POS_COUNT] + 2.0 * quantise_error(seen_d) + \
                     FELT_MATCH_BUFFER:
                 state[AK_VEL_COUNT] = COUNT_CAP  # not matched: nothing of it is known
@@ -307,7 +307,7 @@ def see_keeper(state, face, width):
         return
     if state[AK_KNOWN] > 0.0 and state[AK_POS_COUNT] > 0.0:
         bx, by = state[AK_X] - ax, state[AK_Y] - ay
-        believed_in_view = (math.hypot(bx, by) < VISIBLE_DISTANCE - 0.25
+        believed_in_view = (norm(bx, by) < VISIBLE_DISTANCE - 0.25
                             or abs(normalize_deg(direction_deg(bx, by) - face))
                             < 0.5 * width - 1.0)
         if believed_in_view:
@@ -423,7 +423,7 @@ def turn_to_ball_or_scan(state, next_body, mx, my, view, count_threshold):
     if state[AV_BALL_COUNT] <= count_threshold:
         return scan(state, next_body, mx, my, view)
     bx, by = state[AWM_BX] + state[AWM_BVX], state[AWM_BY] + state[AWM_BVY]
-    if state[AV_BALL_COUNT] <= 0.0 and math.hypot(bx - mx, by - my) < VISIBLE_DISTANCE - 0.2:
+    if state[AV_BALL_COUNT] <= 0.0 and norm(bx - mx, by - my) < VISIBLE_DISTANCE - 0.2:
         return scan(state, next_body, mx, my, view)
     if abs(normalize_deg(direction_deg(bx - mx, by - my) - next_body)) > \
             NECK_RANGE + 0.5 * width + 2.0:
@@ -450,7 +450,7 @@ def turn_to_goalie_or_scan(state, next_body, mx, my, view, count_threshold):
         return turn_to_ball_or_scan(state, next_body, mx, my, view, 0.0)
     gx, gy = state[AK_X] + state[AK_VX], state[AK_Y] + state[AK_VY]
     goalie_angle = direction_deg(gx - mx, gy - my)
-    if math.hypot(gx - mx, gy - my) < GOALIE_TOO_CLOSE or abs(normalize_deg(
+    if norm(gx - mx, gy - my) < GOALIE_TOO_CLOSE or abs(normalize_deg(
             goalie_angle - next_body)) > NECK_RANGE + 0.5 * width - GOALIE_EDGE:
         return turn_to_ball_or_scan(state, next_body, mx, my, view, 0.0)
     if state[AK_POS_COUNT] == 0.0:
@@ -487,7 +487,7 @@ def neck_face(state, decision, next_body, view):
     if decision == SHOOT:
         return turn_to_goalie_or_scan(state, next_body, mx, my, view, -1.0)
     if decision == SHORT_DRIBBLE or decision == SELF_PASS:
-        d = math.hypot(PITCH_HALF_LENGTH - state[INT_TX], state[INT_TY])
+        d = norm(PITCH_HALF_LENGTH - state[INT_TX], state[INT_TY])
         if d < GOALIE_LOOK_NEAR:
             return turn_to_goalie_or_scan(state, next_body, mx, my, view, -1.0)
         if d < GOALIE_LOOK_FAR:
@@ -501,7 +501,7 @@ def neck_face(state, decision, next_body, view):
             return turn_to_goalie_or_scan(state, next_body, mx, my, view, 0.0)
     if decision == GO_TO and keeper_kickable_belief(state):
         bx, by = state[AWM_BX], state[AWM_BY]
-        if math.hypot(bx - state[a + PX], by - state[a + PY]) < GO_TO_LOOK_BALL_DISTANCE:
+        if norm(bx - state[a + PX], by - state[a + PY]) < GO_TO_LOOK_BALL_DISTANCE:
             return turn_to_ball(state, next_body, mx, my, view)
     return turn_to_ball_or_scan(state, next_body, mx, my, view, 0.0)
 
@@ -563,18 +563,18 @@ def intercept_view(state, next_body, mx, my):
     bx, by = state[AWM_BX] + state[AWM_BVX], state[AWM_BY] + state[AWM_BVY]
     safety = True
     visible = False
-    if math.hypot(bx - mx, by - my) < VISIBLE_DISTANCE - 0.5:
+    if norm(bx - mx, by - my) < VISIBLE_DISTANCE - 0.5:
         visible = True
         if opp_min <= 1.0:
             safety = False
             visible = False
         elif state[AK_KNOWN] > 0.0 and state[AK_POS_COUNT] <= NEAREST_OPPONENT_COUNT and \
-                math.hypot(bx - state[AK_X] - state[AK_VX], by - state[AK_Y] - state[AK_VY]) < \
+                norm(bx - state[AK_X] - state[AK_VX], by - state[AK_Y] - state[AK_VY]) < \
                 KICKABLE_AREA + 0.3:
             safety = False
             visible = False
     angle_diff = abs(normalize_deg(direction_deg(bx - mx, by - my) - next_body)) - NECK_RANGE
-    trap = math.hypot(state[AWM_BVX], state[AWM_BVY]) * TRAP_DECAY
+    trap = norm(state[AWM_BVX], state[AWM_BVY]) * TRAP_DECAY
     seen = state[AV_BALL_COUNT]
     if self_min == 4.0 and opp_min >= 3.0 and (seen == 0.0 or trap < KICKABLE_AREA):
         return WIDE, visible, safety
@@ -601,7 +601,7 @@ def shoot_point_face(state, next_body, mx, my, view, view_now):
     whole width) and this cycle's see did not already hold it that far inside. Returns the
     face, or NaN when the branch does not apply."""
     a = ATTACKER
-    if state[AV_SELF_MIN] > 1.0 or math.hypot(PITCH_HALF_LENGTH - state[a + PX],
+    if state[AV_SELF_MIN] > 1.0 or norm(PITCH_HALF_LENGTH - state[a + PX],
                                               state[a + PY]) > SHOOT_CONSIDER_DISTANCE:
         return math.nan
     if state[AV_SINCE_SEE] + 1.0 < SYNCH_INTERVAL[view]:
@@ -655,13 +655,13 @@ def intercept_look(state, next_body, tactical):
         state[AWM_VIEW] = view
     width = int(state[AWM_VIEW])
     bx, by = state[AWM_BX] + state[AWM_BVX], state[AWM_BY] + state[AWM_BVY]
-    trap = math.hypot(state[AWM_BVX], state[AWM_BVY]) * TRAP_DECAY
+    trap = norm(state[AWM_BVX], state[AWM_BVY]) * TRAP_DECAY
     if state[AV_SELF_MIN] == 5.0 and trap > FAST_TRAP_RATE * KICKABLE_AREA:
         face = turn_to_ball(state, next_body, mx, my, width)
     elif bx > INTERCEPT_GOALIE_X and abs(by) < INTERCEPT_GOALIE_Y and (
             visible or (state[AV_BALL_COUNT] <= 1.0 and safety)):
         threshold = 0.0
-        if math.hypot(PITCH_HALF_LENGTH - bx, by) < GOALIE_LOOK_NEAR and \
+        if norm(PITCH_HALF_LENGTH - bx, by) < GOALIE_LOOK_NEAR and \
                 bx > PITCH_HALF_LENGTH - 7.0 and abs(by) > GOAL_HALF_WIDTH + 3.0:
             threshold = -1.0
         face = turn_to_goalie_or_scan(state, next_body, mx, my, width, threshold)
@@ -699,7 +699,7 @@ def own_kick(state, command):
         return
     a = ATTACKER
     dx, dy = state[AWM_BX] - state[a + PX], state[AWM_BY] - state[a + PY]
-    d = math.hypot(dx, dy)
+    d = norm(dx, dy)
     if d > KICKABLE_AREA:
         return
     rate = kick_rate_at(d, normalize_deg(direction_deg(dx, dy) - state[a + BODY]))
@@ -707,7 +707,7 @@ def own_kick(state, command):
     ux, uy = unit_deg(state[a + BODY] + command[2])
     vx = state[AWM_BVX] + power * rate * ux
     vy = state[AWM_BVY] + power * rate * uy
-    speed = math.hypot(vx, vy)
+    speed = norm(vx, vy)
     if speed > BALL_SPEED_MAX:
         vx, vy = vx * BALL_SPEED_MAX / speed, vy * BALL_SPEED_MAX / speed
     state[AWM_BVX], state[AWM_BVY] = vx, vy
@@ -739,7 +739,7 @@ def next_body_after(state, command):
     a = ATTACKER
     body = state[a + BODY]
     if command[0] == cmd.TURN:
-        speed = math.hypot(state[a + PVX], state[a + PVY])
+        speed = norm(state[a + PVX], state[a + PVY])
         body += command[1] / (1.0 + INERTIA_MOMENT * speed)
     return normalize_deg(body)
 

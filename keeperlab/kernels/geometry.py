@@ -22,8 +22,13 @@ def direction_deg(dx, dy):
 
 
 @kernel
-def distance(x0, y0, x1, y1):
-    return math.hypot(x1 - x0, y1 - y0)
+def norm(x, y):
+    """Length of the vector (x, y): sqrt(x * x + y * y), the arithmetic of rcssserver's
+    ``PVector::r`` (src/object.h:128-131) and librcsc's ``Vector2D::r`` and ``dist``
+    (rcsc/geom/vector_2d.h:148-152, 354-371, where ``std::hypot`` is commented out). The
+    C library's ``hypot`` rounds differently in the last bit of some results and, with its
+    extra correction and division, took a quarter of a simulated cycle."""
+    return math.sqrt(x * x + y * y)
 
 
 @kernel

@@ -23,7 +23,7 @@ from ..constants import (
     STAMINA_MAX,
 )
 from . import commands as cmd
-from .geometry import direction_deg, normalize_deg
+from .geometry import direction_deg, norm, normalize_deg
 from .intercept import ball_position_after, ball_rest_position
 from .intercept_table import opponent_reach, self_reach
 from .jit import kernel
@@ -128,7 +128,7 @@ def next_ball_own(state):
 
 @kernel
 def ball_distance(state):
-    return math.hypot(state[BX] - state[K + PX], state[BY] - state[K + PY])
+    return norm(state[BX] - state[K + PX], state[BY] - state[K + PY])
 
 
 @kernel
@@ -201,7 +201,7 @@ def decision_e(state, self_min):
     px, py = own(*ball_position_after(state, self_min))
     kx, ky = keeper_own(state)
     ax, ay = own(state[ATTACKER + PX], state[ATTACKER + PY])
-    return math.hypot(ax - px, ay - py) < math.hypot(kx - px, ky - py) - CLOSER_DISTANCE
+    return norm(ax - px, ay - py) < norm(kx - px, ky - py) - CLOSER_DISTANCE
 
 
 @kernel
@@ -241,7 +241,7 @@ def is_ball_shoot_moving(state):
     cross_y = by + vy * (GOAL_X - bx) / vx
     rx, _ = own(*ball_rest_position(state))
     return (abs(cross_y) < 9.01 and bx < -40.0 and abs(by) < 15.0
-            and math.hypot(vx, vy) > 0.5 and rx < -50.5)
+            and norm(vx, vy) > 0.5 and rx < -50.5)
 
 
 @kernel
@@ -298,7 +298,7 @@ def look_ball_go_to(state, tx, ty, tolerance, power, command):
     otherwise back-pedal, the back turned to the target, dashing at -power."""
     gx, gy = own(tx, ty)
     ix, iy = inertia_final_point(state, K)
-    d = math.hypot(gx - ix, gy - iy)
+    d = norm(gx - ix, gy - iy)
     if d < tolerance:
         set_command(command, cmd.TURN, 0.0, 0.0)
         return
@@ -321,7 +321,7 @@ def catch_point_move(state, tx, ty, command):
     """Bhv_GoalieChaseBall's mover to an own-frame point: dash forward when facing within
     atan2(1.17, distance), backward when the back faces it, else turn front or back to it."""
     gx, gy = own(tx, ty)
-    d = math.hypot(gx - state[K + PX], gy - state[K + PY])
+    d = norm(gx - state[K + PX], gy - state[K + PY])
     buffer = math.degrees(math.atan2(CHASE_BUFFER, d))
     target_dir = direction_deg(gx - state[K + PX], gy - state[K + PY])
     rel = normalize_deg(target_dir - state[K + BODY])
@@ -371,7 +371,7 @@ def chase_ball(state, self_min, opp_min, table, command):
     line_distance = 0.0
     if valid:
         iy = by + vy * (kx - bx) / vx
-        speed = math.hypot(vx, vy)
+        speed = norm(vx, vy)
         line_distance = abs((kx - bx) * vy - (ky - by) * vx) / speed
     opponent_kicks = attacker_can_kick(state)
     if (not valid or line_distance < 1.04 or abs(iy) > DANGER_BOX_HALF_WIDTH) and not opponent_kicks:
@@ -384,7 +384,7 @@ def chase_ball(state, self_min, opp_min, table, command):
         keeper_intercept(state, table, command)
         return
     ix, iy_inertia = own(*inertia_final_point(state, K))
-    if math.hypot(ix - kx, iy_inertia - iy) < max(0.5, 0.2 + 0.1 * ball_distance(state)):
+    if norm(ix - kx, iy_inertia - iy) < max(0.5, 0.2 + 0.1 * ball_distance(state)):
         stop_dash(state, command)
         return
     if bx > -35.0:
@@ -475,19 +475,19 @@ def basic_move(state, opp_min, command):
     near = max(0.5, 0.1 * ball_d)
     # deep cross
     if abs(ty) >= 6.21 and ball_angle_from_goal(state) >= 60.0:
-        if math.hypot(ix - tx, iy - ty) > near:
+        if norm(ix - tx, iy - ty) > near:
             look_ball_go_to(state, tx, ty, near, power, command)
         else:
             _, by = ball_own(state)
             turn_to_angle(state, K, own_angle(10.0 if by >= 0.0 else -10.0), command)
         return
     # stop
-    if math.hypot(kx - tx, ky - ty) < near and math.hypot(ix - tx, iy - ty) >= near:
+    if norm(kx - tx, ky - ty) < near and norm(ix - tx, iy - ty) >= near:
         stop_dash(state, command)
         return
     # danger block
     nx, ny = next_ball_own(state)
-    attacker_to_ball = math.hypot(state[ATTACKER + PX] - state[BX], state[ATTACKER + PY] - state[BY])
+    attacker_to_ball = norm(state[ATTACKER + PX] - state[BX], state[ATTACKER + PY] - state[BY])
     if abs(tx - kx) > 0.5 and nx < -41.5 and abs(ny) < 8.01 and attacker_to_ball < 2.0:
         ax, _ = own(state[ATTACKER + PX], state[ATTACKER + PY])
         block_x = min(ax - 2.5, kx)

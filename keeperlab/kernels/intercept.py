@@ -29,7 +29,7 @@ from ..constants import (
     PLAYER_REAL_SPEED_MAX,
     REACH_MAX_CYCLES,
 )
-from .geometry import direction_deg, normalize_deg
+from .geometry import direction_deg, norm, normalize_deg
 from .jit import kernel
 from .state import ATTACKER, AV_BALL_COUNT, BODY, BVX, BVY, BX, BY, PVX, PVY, PX, PY
 
@@ -217,7 +217,7 @@ def self_kickable(state, p):
     keeper's sighting taken as fresh: the trial ends before it could kick)."""
     count = state[AV_BALL_COUNT] if p == ATTACKER else 0.0
     buffer = KICKABLE_BUFFER_SEEN if count <= 0.0 else KICKABLE_BUFFER_UNSEEN
-    return math.hypot(state[BX] - state[p + PX], state[BY] - state[p + PY]) <= KICKABLE_AREA - buffer
+    return norm(state[BX] - state[p + PX], state[BY] - state[p + PY]) <= KICKABLE_AREA - buffer
 
 
 @kernel
@@ -261,7 +261,7 @@ def _opponent_turns(px, py, vx, vy, body, cycle, control, tx, ty):
     is faced with the back)."""
     f = player_travel_factor(cycle)
     dx, dy = tx - (px + vx * f), ty - (py + vy * f)
-    d = math.hypot(dx, dy)
+    d = norm(dx, dy)
     angle = abs(normalize_deg(direction_deg(dx, dy) - body))
     if d < BACK_DASH_DISTANCE and angle > 90.0:
         angle = 180.0 - angle
@@ -290,11 +290,11 @@ def player_reach_cycle(state, p, goalie, observer):
     body = state[p + BODY]
     ox, oy = state[observer + PX], state[observer + PY]
     bx, by, bvx, bvy = state[BX], state[BY], state[BVX], state[BVY]
-    from_observer = math.hypot(px - ox, py - oy)
-    ball_from_observer = math.hypot(bx - ox, by - oy)
+    from_observer = norm(px - ox, py - oy)
+    ball_from_observer = norm(bx - ox, by - oy)
     error = min(KICKABLE_ERROR_MAX, ball_from_observer * KICKABLE_ERROR_RATE) + \
         min(KICKABLE_ERROR_MAX, from_observer * KICKABLE_ERROR_RATE)
-    if math.hypot(bx - px, by - py) < KICKABLE_AREA + error:
+    if norm(bx - px, by - py) < KICKABLE_AREA + error:
         return 0
     observer_kickable = self_kickable(state, observer)
     size = ball_cache_size(state, observer_kickable)
@@ -302,7 +302,7 @@ def player_reach_cycle(state, p, goalie, observer):
         bvx, bvy = 0.0, 0.0
     # the lateral distance from the ball's line (its direction 0 deg when it stands still)
     ux, uy = 1.0, 0.0
-    speed = math.hypot(state[BVX], state[BVY])
+    speed = norm(state[BVX], state[BVY])
     if speed > 0.0:
         ux, uy = state[BVX] / speed, state[BVY] / speed
     lateral = abs(-(px - bx) * uy + (py - by) * ux)
@@ -311,14 +311,14 @@ def player_reach_cycle(state, p, goalie, observer):
         f = ball_travel_factor(cycle)
         tx, ty = bx + bvx * f, by + bvy * f
         control = _opponent_control(goalie, tx, ty)
-        if control + PLAYER_REAL_SPEED_MAX * cycle + OPPONENT_FAR_MARGIN < math.hypot(tx - px, ty - py):
+        if control + PLAYER_REAL_SPEED_MAX * cycle + OPPONENT_FAR_MARGIN < norm(tx - px, ty - py):
             continue
         turns = _opponent_turns(px, py, vx, vy, body, cycle, control, tx, ty)
         dashes = cycle - turns
         if dashes < 0:
             continue
         g = player_travel_factor(cycle)
-        gap = math.hypot(tx - (px + vx * g), ty - (py + vy * g)) - control
+        gap = norm(tx - (px + vx * g), ty - (py + vy * g)) - control
         if gap < 0.0 or cycles_to_reach_distance(gap) <= dashes:
             return cycle
     # predictFinal: the last cached ball
@@ -327,7 +327,7 @@ def player_reach_cycle(state, p, goalie, observer):
     control = _opponent_control(goalie, tx, ty)
     turns = _opponent_turns(px, py, vx, vy, body, 100, control, tx, ty)
     g = player_travel_factor(100)
-    gap = math.hypot(tx - (px + vx * g), ty - (py + vy * g)) - control - \
+    gap = norm(tx - (px + vx * g), ty - (py + vy * g)) - control - \
         OPPONENT_FINAL_SHRINK * from_observer
     if gap < 0.0:
         return size

@@ -7,7 +7,6 @@ is less than the attacker's + 3 cycles, otherwise go to the formation home (50, 
 the ball. ``INTERCEPT`` is ``Body_Intercept2009`` with save_recovery. Global frame.
 """
 
-import math
 
 from ..constants import (
     CATCHABLE_REACH,
@@ -20,6 +19,7 @@ from ..constants import (
     PITCH_HALF_LENGTH,
 )
 from . import commands as cmd
+from .geometry import norm
 from .intercept import player_reach_cycle
 from .intercept_table import candidates, opponent_reach, self_reach
 from .jit import kernel
@@ -101,13 +101,13 @@ def keeper_intercept(state, table, command):
     and the attacker's next position farther from the goal than the keeper's, the keeper
     runs at the attacker's next position; otherwise it intercepts the ball."""
     k = KEEPER
-    ball_d = math.hypot(state[BX] - state[k + PX], state[BY] - state[k + PY])
+    ball_d = norm(state[BX] - state[k + PX], state[BY] - state[k + PY])
     if ball_d < BLOCK_BALL_DISTANCE and attacker_can_kick(state):
         ax = state[ATTACKER + PX] + state[ATTACKER + PVX]
         ay = state[ATTACKER + PY] + state[ATTACKER + PVY]
         mx = state[k + PX] + state[k + PVX]
         my = state[k + PY] + state[k + PVY]
-        if math.hypot(ax - PITCH_HALF_LENGTH, ay) > math.hypot(mx - PITCH_HALF_LENGTH, my):
+        if norm(ax - PITCH_HALF_LENGTH, ay) > norm(mx - PITCH_HALF_LENGTH, my):
             # Body_GoToPoint(attack_pos, 0.1, max power, -1, 1 cycle, ...) (:186-217)
             go_to_point(state, k, ax, ay, BLOCK_TOLERANCE, MAX_POWER, GO_TO_DIR_THRESHOLD,
                         BLOCK_CYCLES, command)
@@ -131,7 +131,7 @@ def keeper_move(state, table, command):
     if self_min <= INTERCEPT_MARGIN_CYCLES or self_min < opp_min + INTERCEPT_MARGIN_CYCLES:
         keeper_intercept(state, table, command)
         return
-    ball_d = math.hypot(state[BX] - state[k + PX], state[BY] - state[k + PY])
+    ball_d = norm(state[BX] - state[k + PX], state[BY] - state[k + PY])
     tolerance = max(1.0, 0.1 * ball_d)
     if not go_to_point(state, k, FORMATION_GOALIE_HOME_X, FORMATION_GOALIE_HOME_Y, tolerance,
                        normal_dash_power(state, k, True), GO_TO_DIR_THRESHOLD, GO_TO_CYCLES, command):

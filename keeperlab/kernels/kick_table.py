@@ -42,7 +42,7 @@ from ..constants import (
     PLAYER_RAND,
     PLAYER_SIZE,
 )
-from .geometry import direction_deg, normalize_deg, unit_deg
+from .geometry import direction_deg, norm, normalize_deg, unit_deg
 from .jit import kernel
 from .keeper_actions import goalie_control_radius
 from .physics import kick_power_rate, kick_rate_at
@@ -93,7 +93,7 @@ def _interference(state, x, y, step):
     gx = state[k + PX] + state[k + PVX] * f
     gy = state[k + PY] + state[k + PVY] * f
     control = goalie_control_radius(x, y)
-    d = math.hypot(x - gx, y - gy)
+    d = norm(x - gx, y - gy)
     if d < control + INTERFERE_BUFFER:
         return -1.0
     ux, uy = unit_deg(state[k + BODY])
@@ -101,7 +101,7 @@ def _interference(state, x, y, step):
     across = -(x - gx) * uy + (y - gy) * ux
     if along > 0.0 and 1.0 - ((along / 2.0) ** 6 + (abs(across) / 1.25) ** 6) > TACKLE_RATE_LIMIT:
         return 500.0
-    if math.hypot(x - gx - MAX_DASH_ACCEL * ux, y - gy - MAX_DASH_ACCEL * uy) < control:
+    if norm(x - gx - MAX_DASH_ACCEL * ux, y - gy - MAX_DASH_ACCEL * uy) < control:
         return 600.0
     return 0.0
 
@@ -118,7 +118,7 @@ def _last_kick(vx, vy, rate, x, y, tx, ty, first_speed):
     ``first_speed``, the power it takes and the direction (unit vector)."""
     ux, uy = unit_deg(direction_deg(tx - x, ty - y))
     speed = min(max_speed_along(vx, vy, rate, ux, uy), first_speed)
-    return speed, _power(math.hypot(ux * speed - vx, uy * speed - vy), rate), ux, uy
+    return speed, _power(norm(ux * speed - vx, uy * speed - vy), rate), ux, uy
 
 
 @kernel
@@ -158,9 +158,9 @@ def _noise_rates(state, p):
     where it is now."""
     dx, dy = state[BX] - state[p + PX], state[BY] - state[p + PY]
     dir_rate = abs(normalize_deg(direction_deg(dx, dy) - state[p + BODY])) / 180.0
-    dist_rate = (math.hypot(dx, dy) - PLAYER_SIZE - BALL_SIZE) / KICKABLE_MARGIN
-    speed_rate = 0.5 + 0.5 * math.hypot(state[BVX], state[BVY]) / (BALL_SPEED_MAX * BALL_DECAY)
-    my_noise = math.hypot(state[p + PVX], state[p + PVY]) * PLAYER_RAND
+    dist_rate = (norm(dx, dy) - PLAYER_SIZE - BALL_SIZE) / KICKABLE_MARGIN
+    speed_rate = 0.5 + 0.5 * norm(state[BVX], state[BVY]) / (BALL_SPEED_MAX * BALL_DECAY)
+    my_noise = norm(state[p + PVX], state[p + PVY]) * PLAYER_RAND
     return my_noise, 0.5 + 0.25 * (dir_rate + dist_rate) + speed_rate
 
 
@@ -169,7 +169,7 @@ def _kick_miss(my_noise, rates, accel, rate, v1x, v1y, i):
     """``KICK_MISS_POSSIBILITY`` of a first kick of acceleration ``accel`` (kick rate
     ``rate`` now) leaving the ball at velocity (v1x, v1y) toward sub-target ``i``."""
     power = accel / rate if rate > 0.0 else MAX_POWER
-    noise = my_noise + math.hypot(v1x, v1y) * BALL_RAND + KICK_RAND * (power / MAX_POWER) * rates
+    noise = my_noise + norm(v1x, v1y) * BALL_RAND + KICK_RAND * (power / MAX_POWER) * rates
     return noise > KICKABLE_AREA - _DISTANCES[i] - KICK_MISS_BUFFER
 
 
@@ -204,8 +204,8 @@ def plan_kicks(state, p, tx, ty, first_speed, allowed, max_kicks):
     for i in range(N_STATES):
         x1, y1, rate1 = _sub_target(state, p, i, 1)
         v1x, v1y = x1 - bx, y1 - by
-        a1 = math.hypot(v1x - bvx, v1y - bvy)
-        if a1 > accel_now or math.hypot(v1x, v1y) > BALL_SPEED_MAX:
+        a1 = norm(v1x - bvx, v1y - bvy)
+        if a1 > accel_now or norm(v1x, v1y) > BALL_SPEED_MAX:
             continue
         pen1 = _interference(state, x1, y1, 1)
         if pen1 < 0.0:
@@ -226,8 +226,8 @@ def plan_kicks(state, p, tx, ty, first_speed, allowed, max_kicks):
                 continue
             x2, y2, rate2 = x2s[j], y2s[j], rate2s[j]
             v2x, v2y = x2 - x1, y2 - y1
-            a2 = math.hypot(v2x - in_x, v2y - in_y)
-            if a2 > rate1 or math.hypot(v2x, v2y) > BALL_SPEED_MAX:
+            a2 = norm(v2x - in_x, v2y - in_y)
+            if a2 > rate1 or norm(v2x, v2y) > BALL_SPEED_MAX:
                 continue
             in2x, in2y = v2x * BALL_DECAY, v2y * BALL_DECAY
             speed, p3, _, _ = _last_kick(in2x, in2y, rate2, x2, y2, tx, ty, first_speed)

@@ -11,6 +11,7 @@ modelled. Positions are global-frame metres.
 
 import math
 
+from .geometry import norm
 from .jit import kernel
 from .state import ATTACKER, BX, BY, KEEPER, PX, PY
 
@@ -29,7 +30,7 @@ def seen_position(viewer_x, viewer_y, x, y):
     """Where a viewer at (viewer_x, viewer_y) believes an object at (x, y) is."""
     dx = x - viewer_x
     dy = y - viewer_y
-    d = math.hypot(dx, dy)
+    d = norm(dx, dy)
     if d <= 0.0:
         return x, y
     seen_d = quantise(math.exp(quantise(math.log(d), QUANTIZE_STEP)), DISTANCE_STEP)

@@ -66,7 +66,7 @@ from ..constants import (
     TACKLE_WIDTH,
 )
 from . import commands as cmd
-from .geometry import direction_deg, normalize_deg, polar_noise, unit_deg
+from .geometry import direction_deg, norm, normalize_deg, polar_noise, unit_deg
 from .jit import kernel
 from .state import (
     ATTACKER,
@@ -137,7 +137,7 @@ def turn(state, p, moment, rng, noise):
     factor = 1.0
     if noise > 0.0:
         factor += rng.uniform(-PLAYER_RAND * noise, PLAYER_RAND * noise)
-    speed = math.hypot(state[p + PVX], state[p + PVY])
+    speed = norm(state[p + PVX], state[p + PVY])
     state[p + BODY] = normalize_deg(
         state[p + BODY] + factor * moment / (1.0 + INERTIA_MOMENT * speed)
     )
@@ -152,7 +152,7 @@ def kick_power_rate(state, p):
     """
     dx = state[BX] - state[p + PX]
     dy = state[BY] - state[p + PY]
-    d = math.hypot(dx, dy)
+    d = norm(dx, dy)
     if d > KICKABLE_AREA:
         return 0.0
     return kick_rate_at(d, normalize_deg(direction_deg(dx, dy) - state[p + BODY]))
@@ -187,11 +187,11 @@ def kick(state, p, power, direction, rng, noise):
     if noise > 0.0:
         dx = state[BX] - state[p + PX]
         dy = state[BY] - state[p + PY]
-        d = math.hypot(dx, dy)
+        d = norm(dx, dy)
         dir_diff = math.radians(abs(normalize_deg(direction_deg(dx, dy) - state[p + BODY])))
         dist_diff = max(0.0, d - PLAYER_SIZE - BALL_SIZE)
         pos_rate = 0.5 + 0.25 * (dir_diff / math.pi + dist_diff / KICKABLE_MARGIN)
-        speed_rate = 0.5 + 0.5 * math.hypot(state[BVX], state[BVY]) / (BALL_SPEED_MAX * BALL_DECAY)
+        speed_rate = 0.5 + 0.5 * norm(state[BVX], state[BVY]) / (BALL_SPEED_MAX * BALL_DECAY)
         nx, ny = polar_noise(rng, noise * KICK_RAND * power / MAX_POWER * (pos_rate + speed_rate))
         ax += nx
         ay += ny
@@ -243,7 +243,7 @@ def catch_offset(dx, dy):
     to the last bit, and the collision test that follows (``distance2 < pow(0.385, 2)``,
     stadium.cpp:1742-1745) falls either way by that bit: kept bit for bit here, so that the
     ball is stopped as often as on the server."""
-    r = math.sqrt(dx * dx + dy * dy)
+    r = norm(dx, dy)
     scale = (r - (BALL_SIZE + PLAYER_SIZE)) / max(r, VECTOR_EPS)
     return dx * scale, dy * scale
 
@@ -346,18 +346,18 @@ def _move(state, px, py, vx_i, vy_i, ax_i, ay_i, accel_max, speed_max, rand, dec
     ax = state[ax_i]
     ay = state[ay_i]
     if ax != 0.0 or ay != 0.0:
-        a = math.hypot(ax, ay)
+        a = norm(ax, ay)
         if a > accel_max:
             ax *= accel_max / a
             ay *= accel_max / a
         vx += ax
         vy += ay
-        v = math.hypot(vx, vy)
+        v = norm(vx, vy)
         if v > speed_max:
             vx *= speed_max / v
             vy *= speed_max / v
     if noise > 0.0:
-        nx, ny = polar_noise(rng, noise * rand * math.hypot(vx, vy))
+        nx, ny = polar_noise(rng, noise * rand * norm(vx, vy))
         vx += nx
         vy += ny
     x = state[px]
@@ -370,7 +370,7 @@ def _move(state, px, py, vx_i, vy_i, ax_i, ay_i, accel_max, speed_max, rand, dec
         hy = y + t * vy
         nx = hx - cx
         ny = hy - cy
-        n = math.hypot(nx, ny)
+        n = norm(nx, ny)
         if n > 0.0:
             nx /= n
             ny /= n
@@ -411,7 +411,7 @@ def _separate(state, ax_i, ay_i, bx_i, by_i, min_distance):
     # rcssserver's test, distance2 < pow(size + size, 2) (stadium.cpp:1742-1745, 1760-1763)
     if dx * dx + dy * dy >= min_distance * min_distance:
         return False
-    d = math.sqrt(dx * dx + dy * dy)
+    d = norm(dx, dy)
     if d > 0.0:
         ux = dx / d
         uy = dy / d

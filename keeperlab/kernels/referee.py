@@ -3,7 +3,6 @@
 Outcome codes are HFO's ``status_t`` values.
 """
 
-import math
 
 from ..constants import (
     ATTACKER_CONNECT_BODY,
@@ -24,6 +23,7 @@ from ..constants import (
 )
 from . import params as rp
 from .attacker_view import reset_view
+from .geometry import norm
 from .jit import kernel
 from .physics import place_player
 from .state import (
@@ -163,11 +163,11 @@ def analyse(state, rules):
         outcome = OUT_OF_TIME
     else:
         state[UNTOUCHED] += 1.0
-        if math.hypot(state[ATTACKER + PX] - x, state[ATTACKER + PY] - y) < HFO_CAPTURE_DISTANCE:
+        if norm(state[ATTACKER + PX] - x, state[ATTACKER + PY] - y) < HFO_CAPTURE_DISTANCE:
             state[HOLDER] = HOLDER_ATTACKER
             state[UNTOUCHED] = 0.0
             state[TURNOVER] = 0.0
-        if math.hypot(state[KEEPER + PX] - x, state[KEEPER + PY] - y) < HFO_CAPTURE_DISTANCE:
+        if norm(state[KEEPER + PX] - x, state[KEEPER + PY] - y) < HFO_CAPTURE_DISTANCE:
             state[HOLDER] = HOLDER_KEEPER
             state[UNTOUCHED] = 0.0
             state[TURNOVER] += 1.0

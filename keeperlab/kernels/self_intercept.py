@@ -56,7 +56,7 @@ from ..constants import (
     STAMINA_MAX,
 )
 from . import commands as cmd
-from .geometry import direction_deg, normalize_deg, unit_deg
+from .geometry import direction_deg, norm, normalize_deg, unit_deg
 from .intercept import (
     DASH_TABLE,
     ball_decay_power_of,
@@ -176,7 +176,7 @@ def _after_dashes(state, p, turns, dashes, ux, uy, power):
         accel = signed * DASH_POWER_RATE * state[p + EFFORT]
         vx += accel * ux
         vy += accel * uy
-        speed = math.hypot(vx, vy)
+        speed = norm(vx, vy)
         if speed > PLAYER_SPEED_MAX:
             vx *= PLAYER_SPEED_MAX / speed
             vy *= PLAYER_SPEED_MAX / speed
@@ -195,7 +195,7 @@ def _can_stop(state, bx, by, mx, my, body, gap):
     if gap <= PLAYER_SIZE + BALL_SIZE:
         return True
     rate = kick_rate_at(gap, normalize_deg(direction_deg(bx - mx, by - my) - body))
-    speed = math.hypot(state[BVX], state[BVY]) * BALL_DECAY
+    speed = norm(state[BVX], state[BVY]) * BALL_DECAY
     return MAX_POWER * rate > speed * BALL_DECAY * ONE_DASH_STOP_MARGIN
 
 
@@ -205,7 +205,7 @@ def _capped_accel(vx, vy, ax, ay):
     that the new velocity stays within player_speed_max."""
     if (vx + ax) ** 2 + (vy + ay) ** 2 <= PLAYER_SPEED_MAX**2 + 0.0001:
         return ax, ay
-    length = math.hypot(ax, ay)
+    length = norm(ax, ay)
     ux, uy = ax / length, ay / length
     along = vx * ux + vy * uy
     across = -vx * uy + vy * ux
@@ -218,7 +218,7 @@ def _segment_distance(ax, bx, px, py):
     """Distance from (px, py) to the segment from (ax, 0) to (bx, 0)."""
     lo, hi = min(ax, bx), max(ax, bx)
     x = min(max(px, lo), hi)
-    return math.hypot(px - x, py)
+    return norm(px - x, py)
 
 
 @kernel
@@ -288,7 +288,7 @@ def _one_dash(state, p, control, bx, by, out, n):
     control_buf = control - ONE_DASH_CONTROL_MARGIN
     found = False
     best_power = best_dir = best_dist = best_stamina = best_x = best_y = 0.0
-    safety = max(control - 0.2 - math.hypot(state[BVX], state[BVY]) * BALL_RAND,
+    safety = max(control - 0.2 - norm(state[BVX], state[BVY]) * BALL_RAND,
                  PLAYER_SIZE + BALL_SIZE + 0.4 * KICKABLE_MARGIN)
     for k in range(8):
         direction = -180.0 + DASH_ANGLE_STEP * k
@@ -316,9 +316,9 @@ def _one_dash(state, p, control, bx, by, out, n):
             if back_x < rel_x < forward_x:
                 power = _trap_power(rel_x, rel_y, angle, effort, body, forward_x, back_x)
             if power < -999.0 and forward_x < rel_x and \
-                    math.hypot(rel_x - forward_x, rel_y) < control_buf:
+                    norm(rel_x - forward_x, rel_y) < control_buf:
                 power = forward_x / rate
-            if power < -999.0 and rel_x < back_x and math.hypot(rel_x - back_x, rel_y) < control_buf:
+            if power < -999.0 and rel_x < back_x and norm(rel_x - back_x, rel_y) < control_buf:
                 power = back_x / rate
             if power < -999.0 and back_x < rel_x < forward_x:
                 power = rel_x / rate
@@ -328,7 +328,7 @@ def _one_dash(state, p, control, bx, by, out, n):
             continue
         sx = mx + power * rate * ux
         sy = my + power * rate * uy
-        dist = math.hypot(sx - bx, sy - by)
+        dist = norm(sx - bx, sy - by)
         left = stamina - _dash_cost(power)
         if not found:
             better = True
@@ -368,14 +368,14 @@ def self_intercept(state, p, goalie, toward_goal, out, first_only=False, opp_min
     px, py = state[p + PX], state[p + PY]
     pvx, pvy = state[p + PVX], state[p + PVY]
     body = state[p + BODY]
-    ball_speed = math.hypot(state[BVX], state[BVY])
+    ball_speed = norm(state[BVX], state[BVY])
     # one cycle
     bx = state[BX] + state[BVX]
     by = state[BY] + state[BVY]
     mx, my = px + pvx, py + pvy
     control = control_radius(bx, by, goalie)
-    gap = math.hypot(bx - mx, by - my)
-    if math.hypot(state[BX] - px, state[BY] - py) <= BALL_SPEED_MAX + PLAYER_REAL_SPEED_MAX + control:
+    gap = norm(bx - mx, by - my)
+    if norm(state[BX] - px, state[BY] - py) <= BALL_SPEED_MAX + PLAYER_REAL_SPEED_MAX + control:
         if gap <= control - CONTROL_BUFFER - BALL_RAND * ball_speed and \
                 (control > KICKABLE_AREA or _can_stop(state, bx, by, mx, my, body, gap)):
             n = _row(out, n, 1, 1, 0, 0.0, 0.0, bx, by, gap, mx, my)
@@ -406,7 +406,7 @@ def _more_cycles(state, p, goalie, toward_goal, out, n, start, first, first_only
     px, py = state[p + PX], state[p + PY]
     pvx, pvy = state[p + PVX], state[p + PVY]
     body = state[p + BODY]
-    speed = math.hypot(pvx, pvy)
+    speed = norm(pvx, pvy)
     body_x, body_y = unit_deg(body)  # the dash direction of candidates that do not turn
     for cycle in range(start, MAX_CYCLE + 1):
         if first > 0 and cycle > first + SEARCH_AFTER_FIRST:
@@ -419,14 +419,14 @@ def _more_cycles(state, p, goalie, toward_goal, out, n, start, first, first_only
         if abs(bx) > PITCH_HALF_LENGTH + 5.0 or abs(by) > PITCH_HALF_WIDTH + 5.0:
             break
         control = control_radius(bx, by, goalie)
-        if math.hypot(bx - px, by - py) > control + cycle * PLAYER_REAL_SPEED_MAX:
+        if norm(bx - px, by - py) > control + cycle * PLAYER_REAL_SPEED_MAX:
             continue  # too far ever to reach (self_intercept_v13.cpp:922, 1854)
         pf = (1.0 - player_decay_power(cycle)) / (1.0 - PLAYER_DECAY)
         ix, iy = px + pvx * pf, py + pvy * pf
-        d = math.hypot(bx - ix, by - iy)
+        d = norm(bx - ix, by - iy)
         long_step = cycle > SHORT_STEPS
         # canReachAfterDash's noise terms (self_intercept_v13.cpp:2230-2233, 2457-2471)
-        ball_noise = math.hypot(bx - state[BX], by - state[BY]) * BALL_RAND * 0.5
+        ball_noise = norm(bx - state[BX], by - state[BY]) * BALL_RAND * 0.5
         if d <= control - CONTROL_BUFFER:
             n = _row(out, n, cycle, 0, 0, 0.0, 0.0, bx, by, d, ix, iy)
             first = first or cycle
@@ -451,7 +451,7 @@ def _more_cycles(state, p, goalie, toward_goal, out, n, start, first, first_only
                     continue
                 if goalie:
                     if cycle >= GOALIE_BACK_DASH_CYCLES or \
-                            math.hypot(toward_goal - bx, by) > GOALIE_BACK_DASH_GOAL_DISTANCE:
+                            norm(toward_goal - bx, by) > GOALIE_BACK_DASH_GOAL_DISTANCE:
                         continue
                 elif cycle >= BACK_DASH_CYCLES:
                     continue
@@ -467,7 +467,7 @@ def _more_cycles(state, p, goalie, toward_goal, out, n, start, first, first_only
             dash_body = body if turns == 0 else (target if not back else target + 180.0)
             hx, hy = (body_x, body_y) if turns == 0 else unit_deg(dash_body)
             sx, sy = _after_dashes(state, p, turns, cycle - turns, hx, hy, power)
-            gap = math.hypot(bx - sx, by - sy)
+            gap = norm(bx - sx, by - sy)
             ux, uy = (hx, hy) if not back else unit_deg(dash_body + 180.0)
             if long_step:
                 # the long step's run-over test is along the dash line only: "it is not
@@ -475,7 +475,7 @@ def _more_cycles(state, p, goalie, toward_goal, out, n, start, first, first_only
                 travel = (sx - px) * ux + (sy - py) * uy
                 ball_along = (bx - px) * ux + (by - py) * uy
                 passed = travel * RUN_OVER_NOISE_RATE + RUN_OVER_MARGIN > ball_along + ball_noise
-                player_noise = math.hypot(sx - px, sy - py) * PLAYER_RAND * 0.5
+                player_noise = norm(sx - px, sy - py) * PLAYER_RAND * 0.5
                 near = gap < max(control - 0.225, control - (0.2 + player_noise + ball_noise))
             else:
                 along = (bx - sx) * ux + (by - sy) * uy
@@ -495,7 +495,7 @@ def _more_cycles(state, p, goalie, toward_goal, out, n, start, first, first_only
             break
     if n == 0:
         rx, ry = ball_rest_position(state)
-        d = math.hypot(rx - px, ry - py)
+        d = norm(rx - px, ry - py)
         error = abs(normalize_deg(direction_deg(rx - px, ry - py) - body))
         turns, _ = _turns_needed(error, speed, MIN_TURN_THRESHOLD)
         dashes = cycles_to_reach_distance(d - control_radius(rx, ry, goalie))
@@ -516,7 +516,7 @@ FINAL_POINT_TOLERANCE = 2.0  # m
 @kernel
 def in_kickable_area(state, p):
     """The ball within player block ``p``'s kickable area (the true distance)."""
-    return math.hypot(state[BX] - state[p + PX], state[BY] - state[p + PY]) <= KICKABLE_AREA
+    return norm(state[BX] - state[p + PX], state[BY] - state[p + PY]) <= KICKABLE_AREA
 
 
 @kernel
@@ -576,7 +576,7 @@ def best_intercept(state, p, goalie, toward_goal, opp_min, out, n):
             continue
         ball_vx = state[BVX] * ball_decay_power_of(cycle)
         ball_vy = state[BVY] * ball_decay_power_of(cycle)
-        ball_speed = math.hypot(ball_vx, ball_vy)
+        ball_speed = norm(ball_vx, ball_vy)
         if no_turn:
             if noturn < 0:
                 noturn = i
@@ -598,7 +598,7 @@ def best_intercept(state, p, goalie, toward_goal, opp_min, out, n):
     if noturn >= 0 and forward >= 0:
         c = out[noturn, I_CYCLE]
         vx = state[BVX] * BALL_DECAY ** c
-        speed = math.hypot(vx, state[BVY] * BALL_DECAY ** c)
+        speed = norm(vx, state[BVY] * BALL_DECAY ** c)
         if forward_sign * vx > 0.1 and (speed > 0.9 or c <= out[forward, I_CYCLE] + 2):
             return noturn
         return forward
@@ -606,14 +606,14 @@ def best_intercept(state, p, goalie, toward_goal, opp_min, out, n):
         return forward
     fastest_x = forward_sign * out[0, I_BX]
     c0 = out[0, I_CYCLE]
-    fastest_speed = math.hypot(state[BVX], state[BVY]) * BALL_DECAY ** min(c0, 100.0)
+    fastest_speed = norm(state[BVX], state[BVY]) * BALL_DECAY ** min(c0, 100.0)
     if (fastest_x > -33.0 or abs(out[0, I_BY]) > 20.0) and (c0 >= 10 or fastest_speed < 1.2):
         return 0
     if noturn >= 0 and nearest >= 0:
         if out[noturn, I_GAP] <= out[nearest, I_GAP]:
             return noturn
         c = out[nearest, I_CYCLE]
-        speed = math.hypot(state[BVX], state[BVY]) * BALL_DECAY ** c
+        speed = norm(state[BVX], state[BVY]) * BALL_DECAY ** c
         if c <= out[noturn, I_CYCLE] + 2 and speed < 0.7:
             return nearest
         return noturn
@@ -673,7 +673,7 @@ def intercept_with(state, p, goalie, toward_goal, opp_min, out, n, command):
     power = out[i, I_POWER]
     ux, uy = unit_deg(state[p + BODY])
     rel_x = (bx - state[p + PX]) * ux + (by - state[p + PY]) * uy
-    ball_speed = math.hypot(state[BVX], state[BVY]) * BALL_DECAY ** cycle
+    ball_speed = norm(state[BVX], state[BVY]) * BALL_DECAY ** cycle
     if ball_speed < 1.5 * KICKABLE_AREA and abs(rel_x) < KICKABLE_AREA + DASH_POWER_RATE * 80.0:
         first = rel_x * (1.0 - PLAYER_DECAY) / (1.0 - PLAYER_DECAY**cycle)
         first = min(max(first, -PLAYER_SPEED_MAX), PLAYER_SPEED_MAX)

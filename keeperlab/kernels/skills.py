@@ -18,7 +18,7 @@ from ..constants import (
     STAMINA_MAX,
 )
 from . import commands as cmd
-from .geometry import direction_deg, normalize_deg, unit_deg
+from .geometry import direction_deg, norm, normalize_deg, unit_deg
 from .jit import kernel
 from .physics import dash_direction_rate
 from .state import BODY, BX, EFFORT, PVX, PVY, PX, PY, RECOVER_MODE, RECOVERY, STAMINA
@@ -91,7 +91,7 @@ def normal_dash_power(state, p, defender):
 @kernel
 def turn_moment_for(state, p, angle_error):
     """The turn moment that rotates the body by ``angle_error`` degrees at the current speed."""
-    speed = math.hypot(state[p + PVX], state[p + PVY])
+    speed = norm(state[p + PVX], state[p + PVY])
     return min(max(angle_error * (1.0 + INERTIA_MOMENT * speed), -MAX_MOMENT), MAX_MOMENT)
 
 
@@ -170,7 +170,7 @@ def _adjust_dash(state, p, rel_x, rel_y, tolerance, max_power, dir_threshold, cy
             planned = i + 1
         if planned == 0:
             continue
-        dist = math.hypot(x - rel_x, y - rel_y)
+        dist = norm(x - rel_x, y - rel_y)
         if dist < tolerance:
             update = False
             if dist < 0.1 or abs(dist - best_dist) < 0.001:
@@ -205,7 +205,7 @@ def go_to_point(state, p, tx, ty, tolerance, max_power, dir_threshold, cycle, co
     f = (1.0 - PLAYER_DECAY**cycle) / (1.0 - PLAYER_DECAY)
     ix = state[p + PX] + state[p + PVX] * f
     iy = state[p + PY] + state[p + PVY] * f
-    d = math.hypot(tx - ix, ty - iy)
+    d = norm(tx - ix, ty - iy)
     if d < tolerance:
         set_command(command, cmd.TURN, 0.0, 0.0)
         return False
@@ -215,7 +215,7 @@ def go_to_point(state, p, tx, ty, tolerance, max_power, dir_threshold, cycle, co
     rel_y = -(tx - ix) * uy + (ty - iy) * ux
     if _adjust_dash(state, p, rel_x, rel_y, tolerance, max_power, dir_threshold, cycle, command):
         return True
-    speed = math.hypot(state[p + PVX], state[p + PVY])
+    speed = norm(state[p + PVX], state[p + PVY])
     turn = normalize_deg(direction_deg(tx - ix, ty - iy) - body)
     back = False
     if abs(turn) > MAX_MOMENT / (1.0 + INERTIA_MOMENT * speed) and abs(turn) > 90.0 and \

@@ -25,7 +25,6 @@ The queued next position and body are this cycle's command's expected effect wit
 (``ActionEffector::queuedNextSelfPos`` / ``queuedNextSelfBody``). Global frame, metres.
 """
 
-import math
 
 from ..constants import (
     DASH_ANGLE_STEP,
@@ -36,7 +35,7 @@ from ..constants import (
     PLAYER_ACCEL_MAX,
 )
 from . import commands as cmd
-from .geometry import direction_deg, normalize_deg, unit_deg
+from .geometry import direction_deg, norm, normalize_deg, unit_deg
 from .intercept import ball_travel_factor
 from .intercept_table import opponent_reach, self_reach
 from .jit import kernel
@@ -99,7 +98,7 @@ def queued_next_self(state, command):
         x += accel * ux
         y += accel * uy
     elif command[0] == cmd.TURN:
-        body += command[1] / (1.0 + INERTIA_MOMENT * math.hypot(state[k + PVX], state[k + PVY]))
+        body += command[1] / (1.0 + INERTIA_MOMENT * norm(state[k + PVX], state[k + PVY]))
     return x, y, normalize_deg(body)
 
 
@@ -114,14 +113,14 @@ def tactical_view(seen, command, synch, see_ms, table):
     f = ball_travel_factor(reach)
     px, py = seen[BX] + seen[BVX] * f, seen[BY] + seen[BVY] * f
     sx, sy, body = queued_next_self(seen, command)
-    ball_dist = math.hypot(px - sx, py - sy)
+    ball_dist = norm(px - sx, py - sy)
     ball_angle = abs(normalize_deg(direction_deg(seen[BX] + seen[BVX] - sx,
                                                  seen[BY] + seen[BVY] - sy) - body))
     k = KEEPER
     if not believes_self_kickable(seen[k + PX], seen[k + PY], seen[BX], seen[BY],
                                   seen[WM_BALL_COUNT]):
         if (ball_dist > GOALIE_VIEW_DISTANCE or px < PENALTY_AREA_X
-                or math.hypot(px - PITCH_HALF_LENGTH, py) > GOALIE_VIEW_GOAL_DISTANCE):
+                or norm(px - PITCH_HALF_LENGTH, py) > GOALIE_VIEW_GOAL_DISTANCE):
             cones = SYNCH_CONE if synch else AGENT_CONE
             beyond = ball_angle - NECK_RANGE
             if beyond > 0.5 * cones[NORMAL] - VIEW_ANGLE_MARGIN:

@@ -58,7 +58,7 @@ frame, metres.
 import math
 
 from ..constants import KICKABLE_AREA
-from .geometry import direction_deg, normalize_deg
+from .geometry import direction_deg, norm, normalize_deg
 from .intercept import (
     KICKABLE_BUFFER_SEEN,
     KICKABLE_BUFFER_UNSEEN,
@@ -188,7 +188,7 @@ def next_see(state, synch):
 def _seen_velocity(kx, ky, kvx, kvy, x, y, vx, vy):
     """The velocity a see's distance and direction change give (quantised)."""
     dx, dy = x - kx, y - ky
-    d = math.hypot(dx, dy)
+    d = norm(dx, dy)
     if d <= 1e-9:
         return vx, vy
     ex, ey = dx / d, dy / d
@@ -209,7 +209,7 @@ def update_beliefs(state, cycle, synch, world_rng):
     width = int(state[WM_VIEW])
     see = next_see(state, synch)
     cone = SYNCH_CONE[width] if synch else AGENT_CONE[width]
-    ball_d = math.hypot(state[BX] - kx, state[BY] - ky)
+    ball_d = norm(state[BX] - kx, state[BY] - ky)
     ball_dir = direction_deg(state[BX] - kx, state[BY] - ky)
     body = state[k + BODY]
     lost = state[WM_LOST] > 0.0
@@ -226,7 +226,7 @@ def update_beliefs(state, cycle, synch, world_rng):
     # every visual, the 3 m all-round sense included, comes with a see message
     seen_ball = see and (in_view or ball_d <= VISIBLE_DISTANCE)
     if see and not seen_ball and looking and not lost:
-        believed_d = math.hypot(state[WM_BX] - kx, state[WM_BY] - ky)
+        believed_d = norm(state[WM_BX] - kx, state[WM_BY] - ky)
         believed_off = abs(normalize_deg(direction_deg(state[WM_BX] - kx, state[WM_BY] - ky)
                                          - centre))
         if believed_d <= VISIBLE_DISTANCE or believed_off < 0.5 * cone:
@@ -261,7 +261,7 @@ def update_beliefs(state, cycle, synch, world_rng):
         state[WM_BVY] *= BALL_DECAY_BELIEF
     # the attacker: seen within 3 m, or with the ball when it stands in the cone around it
     a = ATTACKER
-    att_d = math.hypot(state[a + PX] - kx, state[a + PY] - ky)
+    att_d = norm(state[a + PX] - kx, state[a + PY] - ky)
     att_off = abs(normalize_deg(direction_deg(state[a + PX] - kx, state[a + PY] - ky) - ball_dir))
     if see and (att_d <= VISIBLE_DISTANCE or (in_view and (width == WIDE or att_off < 0.5 * cone))):
         ax, ay = seen_position(kx, ky, state[a + PX], state[a + PY])
@@ -304,7 +304,7 @@ def attacker_view_width(state):
         return WIDE
     a = ATTACKER
     dx, dy = state[AWM_BX] - state[a + PX], state[AWM_BY] - state[a + PY]
-    d = math.hypot(dx, dy)
+    d = norm(dx, dy)
     if d > WIDE_DISTANCE:
         return WIDE
     if d > NORMAL_DISTANCE:
@@ -312,7 +312,7 @@ def attacker_view_width(state):
     if d > WIDE_BEHIND_DISTANCE:
         if abs(normalize_deg(direction_deg(dx, dy) - state[a + BODY])) > WIDE_BEHIND_ANGLE:
             return WIDE
-        keeper_near = math.hypot(state[KEEPER + PX] - state[AWM_BX],
+        keeper_near = norm(state[KEEPER + PX] - state[AWM_BX],
                                  state[KEEPER + PY] - state[AWM_BY]) < 5.0
         if not keeper_near:
             return NORMAL
@@ -358,7 +358,7 @@ def attacker_sees_ball(state, see, cone_dir, half):
     state[AV_BALL_VEL_COUNT] = min(COUNT_CAP, state[AV_BALL_VEL_COUNT] + 1.0)
     a = ATTACKER
     ax, ay = state[a + PX], state[a + PY]
-    true_d = math.hypot(state[BX] - ax, state[BY] - ay)
+    true_d = norm(state[BX] - ax, state[BY] - ay)
     true_off = abs(normalize_deg(direction_deg(state[BX] - ax, state[BY] - ay) - cone_dir))
     if see and (true_d <= VISIBLE_DISTANCE or true_off < half):
         bx, by = seen_position(ax, ay, state[BX], state[BY])
@@ -378,7 +378,7 @@ def attacker_sees_ball(state, see, cone_dir, half):
         state[AV_BALL_COUNT] = 0.0
         return True
     if see and state[AWM_LOST] == 0.0:
-        bel_d = math.hypot(state[AWM_BX] - ax, state[AWM_BY] - ay)
+        bel_d = norm(state[AWM_BX] - ax, state[AWM_BY] - ay)
         bel_off = abs(normalize_deg(direction_deg(state[AWM_BX] - ax, state[AWM_BY] - ay)
                                     - cone_dir))
         if bel_d <= VISIBLE_DISTANCE or bel_off < half:
@@ -425,9 +425,9 @@ def believes_opponent_kickable(sx, sy, ox, oy, opponent_count, bx, by, ball_coun
     more than a cycle before the ball is passed over (world_model.cpp:116-148, :3567-3572)."""
     if tackling or opponent_count > ball_count + 1.0:
         return False
-    margin = min(KICKABLE_ERROR_MAX, KICKABLE_ERROR_RATE * math.hypot(bx - sx, by - sy)) + \
-        min(KICKABLE_ERROR_MAX, KICKABLE_ERROR_RATE * math.hypot(ox - sx, oy - sy))
-    return math.hypot(ox - bx, oy - by) < KICKABLE_AREA + margin
+    margin = min(KICKABLE_ERROR_MAX, KICKABLE_ERROR_RATE * norm(bx - sx, by - sy)) + \
+        min(KICKABLE_ERROR_MAX, KICKABLE_ERROR_RATE * norm(ox - sx, oy - sy))
+    return norm(ox - bx, oy - by) < KICKABLE_AREA + margin
 
 
 @kernel
@@ -435,7 +435,7 @@ def believes_self_kickable(sx, sy, bx, by, ball_count):
     """librcsc ``SelfObject::isKickable`` from the believed ball: within the kickable area
     less 0.055 m for a ball seen this cycle, 0.155 m otherwise (self_object.cpp:992-1001)."""
     buffer = KICKABLE_BUFFER_SEEN if ball_count <= 0.0 else KICKABLE_BUFFER_UNSEEN
-    return math.hypot(bx - sx, by - sy) <= KICKABLE_AREA - buffer
+    return norm(bx - sx, by - sy) <= KICKABLE_AREA - buffer
 
 
 @kernel
