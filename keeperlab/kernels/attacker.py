@@ -246,13 +246,24 @@ def goalie_ignored_by_shot(state, p, angle):
     is short of their penalty-area line - 30 (x < 6), wide of the penalty area, or more than
     90 deg off the shot as seen from the kicker (HFO src/chain_action/shoot_generator.cpp:
     386-402)."""
+    if goalie_left_out_of_shots(state):
+        return True
+    return abs(normalize_deg(angle - goalie_seen_direction(state, p))) > 90.0
+
+
+@kernel
+def goalie_left_out_of_shots(state):
+    """:func:`goalie_ignored_by_shot`'s tests that do not depend on the course."""
     k = KEEPER
-    if state[k + FROZEN] > 0.0:
-        return True
-    if state[k + PX] < SHOOT_GOALIE_MIN_X or abs(state[k + PY]) > PENALTY_AREA_HALF_WIDTH:
-        return True
-    seen = direction_deg(state[k + PX] - state[p + PX], state[k + PY] - state[p + PY])
-    return abs(normalize_deg(angle - seen)) > 90.0
+    return state[k + FROZEN] > 0.0 or state[k + PX] < SHOOT_GOALIE_MIN_X or \
+        abs(state[k + PY]) > PENALTY_AREA_HALF_WIDTH
+
+
+@kernel
+def goalie_seen_direction(state, p):
+    """Direction (deg) of the goalie from player block ``p``."""
+    k = KEEPER
+    return direction_deg(state[k + PX] - state[p + PX], state[k + PY] - state[p + PY])
 
 
 @kernel
@@ -361,9 +372,16 @@ def shoot_targets_y(state):
     return ys
 
 
+# exp(x) below 2^-54 for x < -38, so that 1 - exp(x) rounds to exactly 1
+EXP_NEGLIGIBLE = -38.0
+
+
 @kernel
 def _goalie_rate(delta, sigma):
-    return 1.0 - math.exp(-delta * delta / (2.0 * sigma * sigma))
+    exponent = -delta * delta / (2.0 * sigma * sigma)
+    if exponent < EXP_NEGLIGIBLE:
+        return 1.0  # what the expression gives, without the exponential
+    return 1.0 - math.exp(exponent)
 
 
 @kernel
@@ -400,19 +418,27 @@ def best_shot_from(state, p, one_step_speed):
     if state[BX] > SHOOT_CLOSE_X and abs(state[BY]) < GOAL_HALF_WIDTH:
         tx = state[p + PX] + SHOOT_CLOSE_TARGET_DX
     goalie_dir = direction_deg(state[k + PX] - state[BX], state[k + PY] - state[BY])
+    left_out = goalie_left_out_of_shots(state)
+    seen_dir = 0.0 if left_out else goalie_seen_direction(state, p)
     ys = shoot_targets_y(state)
     lengths = np.empty(SHOOT_TARGETS)
     angles = np.empty(SHOOT_TARGETS)
     bounds = np.empty(SHOOT_TARGETS)
+    # each target's angle rates off the goalie (1 and 10 deg) and its centre preference,
+    # computed once and read by its bound, its late bound and its scores
+    rates = np.empty((SHOOT_TARGETS, 3))
     for i in range(SHOOT_TARGETS):
         ty = ys[i]
         length = norm(tx - state[BX], ty - state[BY])
         angle = direction_deg(tx - state[BX], ty - state[BY])
         lengths[i], angles[i] = length, angle
         delta = abs(normalize_deg(angle - goalie_dir))
+        rates[i, 0] = _goalie_rate(delta, 1.0)
+        rates[i, 1] = _goalie_rate(delta, 10.0)
+        rates[i, 2] = _y_rate(length, ty)
         one_kick = 50.0  # an upper bound: whether one kick suffices needs the speed search
-        bounds[i] = max((201.0 + one_kick) * _goalie_rate(delta, 1.0),
-                        (101.0 + one_kick) * _goalie_rate(delta, 10.0)) * _y_rate(length, ty)
+        bounds[i] = max((201.0 + one_kick) * rates[i, 0],
+                        (101.0 + one_kick) * rates[i, 1]) * rates[i, 2]
     order = stable_argsort(-bounds)
     best = NOT_FOUND
     best_i = SHOOT_TARGETS
@@ -428,14 +454,13 @@ def best_shot_from(state, p, one_step_speed):
         one = one_kick_max_speed(state, p, angle) if one_step_speed < 0.0 else one_step_speed
         speed = max((length + 5.0) * (1.0 - BALL_DECAY), one, SHOOT_MIN_SPEED)
         speed = min(speed, BALL_SPEED_MAX)
-        delta = abs(normalize_deg(angle - goalie_dir))
-        y_rate = _y_rate(length, ty)
-        ignored = goalie_ignored_by_shot(state, p, angle)
+        rate_never, rate_maybe, y_rate = rates[i, 0], rates[i, 1], rates[i, 2]
+        ignored = left_out or abs(normalize_deg(angle - seen_dir)) > 90.0
         ux, uy = unit_deg(angle)
         # the most a course of this target scores without the one-kick bonus, in the score's
         # own arithmetic: past the one-kick speed no faster course can beat a better best
-        late_bound = max((1.0 + 100.0 + 100.0) * (_goalie_rate(delta, 1.0) * y_rate),
-                         (1.0 + 100.0) * (_goalie_rate(delta, 10.0) * y_rate))
+        late_bound = max((1.0 + 100.0 + 100.0) * (rate_never * y_rate),
+                         (1.0 + 100.0) * (rate_maybe * y_rate))
         while True:
             if speed > one + 0.001 and late_bound < best:
                 break
@@ -447,7 +472,7 @@ def best_shot_from(state, p, one_step_speed):
                     score += 50.0
                 if never:
                     score += 100.0
-                score *= _goalie_rate(delta, 1.0 if never else 10.0) * y_rate
+                score *= (rate_never if never else rate_maybe) * y_rate
                 if score > best or (score == best and i < best_i):
                     best = score
                     best_i = i
