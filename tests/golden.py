@@ -21,7 +21,9 @@ widened by the position count, doTurnToForward's stale-goalie margin and three n
 attacker-view slots, which changed the "librcsc" perception's trials and the Sarsa runs and
 left the others as they were but for their trace hashes; then every vector length computed
 as rcssserver and librcsc compute it, sqrt(x * x + y * y) instead of the C library's hypot,
-whose last bits differ: every trial's state from the first such difference on);
+whose last bits differ: every trial's state from the first such difference on; then the
+attacker's direction counts as librcsc bins, marks and scans them, which changed the
+"librcsc" perception's trials and the Sarsa runs);
 ``tests/test_golden.py``
 compares the current code against it.
 

@@ -23,6 +23,9 @@ def test_direction_bins_are_librcscs():
     # idx = int((angle - 0.5 + 180) / 5): -180 .. -175.5 is bin 0 (world_model.h:1072-1083)
     assert av.dir_index(-179.0) == 0 and av.dir_index(0.0) == 35 and av.dir_index(1.0) == 36
     assert av.dir_index(179.9) == 71
+    # truncated toward zero, not floored: -180 .. -179.5 is bin 0 too, not the last bin
+    assert av.dir_index(-179.8) == 0 and av.dir_index(-180.0) == 0 and av.dir_index(180.0) == 71
+    assert av.dir_index(541.0) == av.dir_index(181.0) == av.dir_index(-179.0)  # AngleDeg's turns
 
 
 def test_a_felt_keeper_has_its_position_but_no_velocity():
@@ -64,13 +67,32 @@ def test_an_unseen_keeper_moves_five_cycles_then_stands_and_is_forgotten_at_30()
     assert seen[K + S.PX] == av.FAR_AWAY  # no goalie in the world model
 
 
+def test_the_seen_directions_are_the_grid_bins_inside_the_cone():
+    # updateDirCount: the grid directions -85 ... -35 lie inside [-90 + 2.5, -30 - 2.5); the
+    # grid direction -180 + 5 i is in bin i - 1 (bins start 0.5 deg past the grid)
+    state = viewed(ball=(0.6, 0.0), attacker=(0.0, 0.0, 0.0))
+    av.clear_seen_directions(state, -60.0, 60.0)
+    counts = state[S.DIR_COUNT:S.DIR_COUNT + S.N_DIR_BINS]
+    assert np.flatnonzero(counts == 0.0).tolist() == list(range(18, 29))
+    # the cone at -62: [-89.5, -34.5) at rest, [-88.5, -35.5) after a move of more than
+    # 0.5 m (a 3.5 deg buffer), which leaves the grid direction -35 (bin 28) out
+    for speed, last in ((0.19, 28), (0.21, 27)):  # sensed m/cycle: moves of 0.475, 0.525 m
+        state = viewed(ball=(0.6, 0.0), attacker=(0.0, 0.0, 0.0))
+        state[A + S.PVX] = speed
+        av.clear_seen_directions(state, -62.0, 60.0)
+        counts = state[S.DIR_COUNT:S.DIR_COUNT + S.N_DIR_BINS]
+        assert np.flatnonzero(counts == 0.0).tolist() == list(range(18, last + 1))
+
+
 def test_scan_field_looks_where_it_has_not_looked():
     state = viewed(ball=(0.6, 0.0), attacker=(0.0, 0.0, 0.0))
-    av.clear_seen_directions(state, -60.0, 60.0)  # the right was just seen
+    av.clear_seen_directions(state, -60.0, 60.0)  # bins 18-28 (-89.5 to -34.5 deg) were seen
     state[S.AV_FACE] = -60.0
     face = av.scan(state, 0.0, 0.0, 0.0, av.NARROW)
-    # the first face whose cone covers only directions not seen since (none to its right)
-    assert -10.0 <= face <= 0.0
+    # the faces are -96.25 + 5 k; the window of face k >= 11 holds the bins of the
+    # directions -115 + 5 k ... -70 + 5 k (the source's window pops its first bin and pushes
+    # the one after the next): the first without a seen bin is k = 17
+    assert face == -11.25
     assert av.dir_range_count(state, face, 60.0) > av.dir_range_count(state, -60.0, 60.0)
 
 

@@ -69,7 +69,14 @@ from .attacker import (
     NOT_FOUND,
     best_shot_from,
 )
-from .geometry import direction_deg, norm, normalize_deg, unit_deg
+from .geometry import (
+    direction_deg,
+    norm,
+    normalize_deg,
+    rcsc_is_left_of,
+    rcsc_normalize_deg,
+    unit_deg,
+)
 from .jit import kernel
 from .perception import seen_position
 from .physics import kick_rate_at
@@ -142,7 +149,10 @@ SEEN_SPEED_MAX = 1.05  # m/cycle, the clip of a velocity from two positions
 BODY_FROM_MOVE = 0.2  # m: a longer move gives the body (player_object.cpp:287-308)
 DIR_STEP = 5.0  # deg per direction bin (world_model.h:71)
 DIR_COUNT_CAP = 10.0
-DIR_BUFFER = 2.5  # deg inside each side of the cone (updateDirCount)
+DIR_BUFFER = 2.5  # deg inside each side of the cone (updateDirCount, world_model.cpp:4606-4610)
+DIR_BUFFER_MOVING = 1.0  # deg more after a move of more than LAST_MOVE_FAST
+LAST_MOVE_FAST = 0.5  # m
+SENSE_SPEED_STEP = 0.01  # m/cycle: sense_body's speed quantisation (rcssserver bodysender.cpp:225)
 SCAN_CANDIDATES = 38  # Neck_ScanField's faces, 5 deg apart (neck_scan_field.cpp:166-339)
 SCAN_WINDOW = (10, 22, 34)  # bins summed per face: rint((width - 7.5) / 5)
 SCAN_PITCH_DISTANCE = 20.0  # m: the pitch test's look-ahead
@@ -172,8 +182,13 @@ GO_TO = DECISION_GO_TO
 # --- direction counts (WorldModel::dirCount, updateDirCount) --------------------------------
 @kernel
 def dir_index(angle):
-    """librcsc's bin of a direction: int((angle - 0.5 + 180) / 5) (world_model.h:1072-1083)."""
-    return int(math.floor((normalize_deg(angle) - 0.5 + 180.0) / DIR_STEP)) % N_DIR_BINS
+    """librcsc's bin of a direction (``WorldModel::dirCount``, world_model.h:1072-1083): the
+    angle normalised as ``AngleDeg`` holds it, then int((angle - 0.5 + 180) / 5), truncated
+    toward zero; an index off the 72 bins reads bin 0."""
+    idx = int((rcsc_normalize_deg(angle) - 0.5 + 180.0) / DIR_STEP)
+    if idx < 0 or idx > N_DIR_BINS - 1:
+        return 0
+    return idx
 
 
 @kernel
@@ -183,14 +198,17 @@ def dir_count(state, angle):
 
 @kernel
 def dir_range_count(state, centre, width):
-    """WorldModel::dirRangeCount: the counts of the width / 5 bins from centre - width / 2."""
+    """WorldModel::dirRangeCount (world_model.cpp:4679-4730): the counts of the width / 5
+    bins from centre - width / 2, an ``AngleDeg`` stepped by 5 deg."""
     total = 0.0
-    angle = centre - 0.5 * width
+    angle = rcsc_normalize_deg(centre)
+    if width > DIR_STEP:
+        angle = rcsc_normalize_deg(angle - 0.5 * width)
     added = 0.0
     while added < width:
         total += dir_count(state, angle)
         added += DIR_STEP
-        angle += DIR_STEP
+        angle = rcsc_normalize_deg(angle + DIR_STEP)
     return total
 
 
@@ -316,12 +334,26 @@ def see_keeper(state, face, width):
 
 @kernel
 def clear_seen_directions(state, face, width):
-    """updateDirCount: the bins inside the cone were seen now (world_model.cpp:4604-4672)."""
-    angle = face - 0.5 * width + DIR_BUFFER
-    end = face + 0.5 * width - DIR_BUFFER
-    while angle < end:
-        state[DIR_COUNT + dir_index(angle)] = 0.0
-        angle += DIR_STEP
+    """updateDirCount (world_model.cpp:4604-4672): the bins of the grid directions -180 + 5 i
+    inside the cone, less a buffer of 2.5 deg on each side (3.5 deg after a move of more
+    than 0.5 m, ``lastMove``: the sensed speed, quantised to 0.01 m/cycle, over the decay),
+    were seen now. A grid direction's bin is its own index less one (the bins start 0.5 deg
+    past the grid)."""
+    a = ATTACKER
+    sensed = np.rint(norm(state[a + PVX], state[a + PVY]) / SENSE_SPEED_STEP) * SENSE_SPEED_STEP
+    buf = DIR_BUFFER + (DIR_BUFFER_MOVING if sensed / PLAYER_DECAY > LAST_MOVE_FAST else 0.0)
+    face = rcsc_normalize_deg(face)
+    left_dir = rcsc_normalize_deg(face - 0.5 * width)
+    left_limit = rcsc_normalize_deg(left_dir + buf)
+    right_limit = rcsc_normalize_deg(rcsc_normalize_deg(face + 0.5 * width) - buf)
+    idx = int((left_dir - 0.5 + 180.0) / DIR_STEP)
+    angle = rcsc_normalize_deg(-180.0 + DIR_STEP * idx)
+    while rcsc_is_left_of(angle, left_limit):
+        angle = rcsc_normalize_deg(angle + DIR_STEP)
+    while rcsc_is_left_of(angle, right_limit):
+        idx = int((angle - 0.5 + 180.0) / DIR_STEP)
+        state[DIR_COUNT + min(max(idx, 0), N_DIR_BINS - 1)] = 0.0
+        angle = rcsc_normalize_deg(angle + DIR_STEP)
 
 
 @kernel
@@ -350,7 +382,7 @@ def _pitch_ok(mx, my, angle, width):
     area, and both edges of the cone inside the pitch 3 m beyond its lines or that area."""
     gx0, gx1, gy = GOALIE_RECT
     for k in range(3):
-        a = angle + (0.0, -0.5 * width, 0.5 * width)[k]
+        a = angle if k == 0 else rcsc_normalize_deg(angle + (-0.5 if k == 1 else 0.5) * width)
         ux, uy = unit_deg(a)
         x, y = mx + SCAN_PITCH_DISTANCE * ux, my + SCAN_PITCH_DISTANCE * uy
         margin = 0.0 if k == 0 else SCAN_EDGE_MARGIN
@@ -364,25 +396,32 @@ def _pitch_ok(mx, my, angle, width):
 def scan_field(state, next_body, mx, my, view, pitch):
     """Neck_ScanField::calcAngleDefault (neck_scan_field.cpp:166-339): the face whose cone
     covers the stalest directions, first best of 38 faces 5 deg apart, passing the pitch
-    test when ``pitch``; the next body when none does. (The player scan needs 22 players and
-    never applies; the wide view's pitch-edge rule, which only the intercept neck option's
-    WIDE views could reach, is left out.)"""
+    test when ``pitch``; the next body when none does. The window of bins is slid with an
+    ``AngleDeg`` stepped by 5 deg, as the source does it: it pops its first bin and pushes
+    the one after the next, so one bin of the first window is never summed again (:325-328).
+    (The player scan needs 22 players and never applies; the wide view's pitch-edge rule,
+    which only the intercept neck option's WIDE views could reach, is left out.)"""
     width = SYNCH_CONE[view]
     size = SCAN_WINDOW[view]
-    left = next_body - NECK_RANGE - 0.5 * width
     half_range = 0.5 * (width - 7.5)
+    angle = rcsc_normalize_deg(rcsc_normalize_deg(next_body) + (-NECK_RANGE - 0.5 * width))
+    window = np.empty(size)  # the bins summed, as a ring: window[k % size] is popped k-th
     total = 0.0
     for j in range(size):
-        total += dir_count(state, left + DIR_STEP * j)
+        window[j] = dir_count(state, angle)
+        total += window[j]
+        angle = rcsc_normalize_deg(angle + DIR_STEP)
     best = 0.0
     face = next_body
     for k in range(SCAN_CANDIDATES):
-        angle = left + DIR_STEP * size + DIR_STEP * k - half_range
-        if total > best and (not pitch or _pitch_ok(mx, my, angle, width)):
+        candidate = rcsc_normalize_deg(angle - half_range)
+        if total > best and (not pitch or _pitch_ok(mx, my, candidate, width)):
             best = total
-            face = angle
-        total -= dir_count(state, left + DIR_STEP * k)
-        total += dir_count(state, left + DIR_STEP * (size + 1 + k))
+            face = candidate
+        total -= window[k % size]
+        angle = rcsc_normalize_deg(angle + DIR_STEP)
+        window[k % size] = dir_count(state, angle)
+        total += window[k % size]
     return face
 
 

@@ -2,6 +2,8 @@
 
 import math
 
+import numpy as np
+
 from .jit import kernel
 
 
@@ -13,6 +15,28 @@ def normalize_deg(angle):
     while angle <= -180.0:
         angle += 360.0
     return angle
+
+
+@kernel
+def rcsc_normalize_deg(angle):
+    """librcsc's ``AngleDeg::normalize_angle`` (rcsc/geom/angle_deg.h:363-381): into
+    [-180, 180], by fmod beyond +-360, then one turn either way. An ``AngleDeg`` holds its
+    angle normalised so after every operation on it."""
+    if angle < -360.0 or angle > 360.0:
+        angle = np.fmod(angle, 360.0)  # exact, as C fmod is
+    if angle < -180.0:
+        angle += 360.0
+    if angle > 180.0:
+        angle -= 360.0
+    return angle
+
+
+@kernel
+def rcsc_is_left_of(a, b):
+    """``AngleDeg::isLeftOf`` (angle_deg.h:253-259): ``b`` less than 180 deg
+    counter-clockwise of ``a``, both normalised."""
+    diff = b - a
+    return (0.0 < diff < 180.0) or diff < -180.0
 
 
 @kernel
