@@ -134,6 +134,28 @@ except ImportError:  # a baseline from before it: each computes its own reach
     @numba.njit
     def view_alone(s, command, synch, see_ms):
         return tactical_view(s, command, synch, see_ms)
+try:  # the cycle's work buffers, made once and passed in, since they exist
+    from keeperlab.kernels.trial import new_scratch
+
+    @numba.njit
+    def step(s, rules, behaviour, rng, cmds, decisions, scratch):
+        return kt.step_cycle(s, rules, behaviour, rng, cmds, decisions, scratch)
+
+    @numba.njit
+    def attacker_decides(s, command, scratch):
+        return ka.attacker_command_with(s, command, scratch[2])
+except ImportError:  # a baseline from before them: each cycle allocates its own
+    @numba.njit
+    def new_scratch():
+        return np.zeros(1)
+
+    @numba.njit
+    def step(s, rules, behaviour, rng, cmds, decisions, scratch):
+        return kt.step_cycle(s, rules, behaviour, rng, cmds, decisions)
+
+    @numba.njit
+    def attacker_decides(s, command, scratch):
+        return ka.attacker_command(s, command)
 from keeperlab.simulator import KEEPERS, generators
 from keeperlab.tilecoding import TileCoder
 
@@ -244,6 +266,7 @@ def _run(code, states, true, att, kee, flags, decisions, commands, behaviours, r
     seen = np.empty(states.shape[1])
     command = np.zeros(3)
     cmds = np.zeros((2, 3))
+    scratch = new_scratch()
     decisions = np.zeros(16, dtype=np.int64)
     out = np.empty((ka.MAX_CANDIDATES, 9))
     cache = np.empty((ka.SELF_PASS_MAX_DASH + ka.SELF_PASS_MAX_TURNS + 1, 2))
@@ -257,7 +280,7 @@ def _run(code, states, true, att, kee, flags, decisions, commands, behaviours, r
         reaches = decides and not flags[i, F_KICKABLE]
         if code == STEP:
             s[:] = states[i]
-            sink += kt.step_cycle(s, rules, behaviours[i], rng, cmds, decisions)
+            sink += step(s, rules, behaviours[i], rng, cmds, decisions, scratch)
             continue
         if code == PERCEIVE:
             s[:] = states[i]
@@ -274,7 +297,7 @@ def _run(code, states, true, att, kee, flags, decisions, commands, behaviours, r
             continue
         s[:] = att[i]
         if code == ATTACKER_ALL and decides:
-            sink += ka.attacker_command(s, command)
+            sink += attacker_decides(s, command, scratch)
         elif code == SHOOT and kickable:
             sink += ka.do_shoot(s, A, command)
         elif code == SHOOT_SEARCH and kickable and flags[i, F_IN_RANGE]:

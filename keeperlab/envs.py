@@ -133,6 +133,7 @@ class GoalkeeperEnv(gymnasium.Env):
         self._state = kt.new_state()
         self._commands = np.zeros((2, 3))
         self._decisions = np.zeros(N_PATHS, dtype=np.int64)
+        self._scratch = kt.new_scratch()
         self._buffer = np.zeros(N_VARIABLES)
         self._shown = []  # the states since the first observation, when rendering
         self._outcome = Outcome.IN_GAME.name
@@ -165,7 +166,8 @@ class GoalkeeperEnv(gymnasium.Env):
             # by the next one, as HFO's agent never sees it
             while outcome == IN_GAME and kt.in_agent_start(self._state, self._rules):
                 outcome = kt.step_cycle(self._state, self._rules, kt.BEHAVIOUR_NOOP,
-                                        self.np_random, self._commands, self._decisions)
+                                        self.np_random, self._commands, self._decisions,
+                                        self._scratch)
             if outcome == IN_GAME:
                 self._outcome = Outcome.IN_GAME.name
                 self._shown = [self._state.copy()] if self.render_mode else []
@@ -178,7 +180,7 @@ class GoalkeeperEnv(gymnasium.Env):
         outcome = IN_GAME
         for _ in range(self.decision_interval):
             outcome = kt.step_cycle(self._state, self._rules, int(action), self.np_random,
-                                    self._commands, self._decisions)
+                                    self._commands, self._decisions, self._scratch)
             if self.render_mode:
                 self._shown.append(self._state.copy())
             if outcome != IN_GAME:

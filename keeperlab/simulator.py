@@ -165,6 +165,7 @@ class Trial:
         self._state = kt.new_state()
         self._commands = np.zeros((2, 3))
         self._decisions = np.zeros(N_PATHS, dtype=np.int64)
+        self._scratch = kt.new_scratch()
         self.reset()
 
     def reset(self):
@@ -183,7 +184,7 @@ class Trial:
                 f"action must be one of {[a.name for a in KeeperAction]}, got {action!r}"
             ) from None
         code = kt.step_cycle(self._state, self._rules, int(action), self._world, self._commands,
-                             self._decisions)
+                             self._decisions, self._scratch)
         self.outcome = Outcome(code)
         return self.outcome
 

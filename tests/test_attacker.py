@@ -14,6 +14,7 @@ from keeperlab.kernels import kick_table as kt
 from keeperlab.kernels import state as S
 
 A = S.ATTACKER
+REACH = np.empty((att.INTERCEPT_CANDIDATES, att.N_FIELDS))  # interception candidates
 
 
 def decide(state):
@@ -253,25 +254,25 @@ def test_a_ball_at_the_edge_of_the_kickable_area_is_chased_not_kicked():
     # SelfObject::isKickable keeps a buffer inside the kickable area (self_object.cpp:992-1001):
     # 0.055 m for a ball seen this cycle, 0.155 m for one seen earlier
     state = make_state(ball=(11.05, 0.0), attacker=(10.0, 0.0, 0.0))  # 1.05 m: inside 1.085
-    assert not att.believes_kickable(state, S.ATTACKER)
+    assert not att.believes_kickable(state, S.ATTACKER, REACH)
     command = np.zeros(3)
     assert att.attacker_command(state.copy(), command) == att.DECISION_INTERCEPT
     assert command[0] != cmd.KICK
     state[S.BX] = 11.0  # 1.0 m: kickable when just seen, not when last seen a cycle ago
-    assert att.believes_kickable(state, S.ATTACKER)
+    assert att.believes_kickable(state, S.ATTACKER, REACH)
     state[S.AV_BALL_COUNT] = 1.0
-    assert not att.believes_kickable(state, S.ATTACKER)
+    assert not att.believes_kickable(state, S.ATTACKER, REACH)
 
 
 def test_a_ball_about_to_leave_the_pitch_is_kickable_at_the_edge():
     # updateKickableState (self_object.cpp:1100-1110): seen this cycle just outside the
     # buffer, the ball counts as kickable when it would stop off the pitch
     state = make_state(ball=(10.0, 33.95), attacker=(10.0, 32.9, 90.0))
-    assert not att.believes_kickable(state, S.ATTACKER)
+    assert not att.believes_kickable(state, S.ATTACKER, REACH)
     state[S.BVY] = 0.3
-    assert att.believes_kickable(state, S.ATTACKER)
+    assert att.believes_kickable(state, S.ATTACKER, REACH)
     state[S.AV_BALL_COUNT] = 1.0  # not seen this cycle: no forcing
-    assert not att.believes_kickable(state, S.ATTACKER)
+    assert not att.believes_kickable(state, S.ATTACKER, REACH)
 
 
 def test_the_self_pass_check_starts_from_where_the_goalie_was_last_seen():

@@ -34,11 +34,12 @@ def test_speeds_capped_positions_finite_and_trials_end(bx, by, bvx, bvy, ax, ay,
     policy_rng = np.random.default_rng(seed + 1)
     commands = np.zeros((2, 3))
     decisions = np.zeros(16, dtype=np.int64)
+    scratch = kt.new_scratch()
     outcome = kt.IN_GAME
     cycles = 0
     while outcome == kt.IN_GAME:
         outcome = kt.step_cycle(state, rules, kt.policy_behaviour(policy, policy_rng), world,
-                                commands, decisions)
+                                commands, decisions, scratch)
         cycles += 1
         assert np.all(np.isfinite(state))
         assert math.hypot(state[S.BVX], state[S.BVY]) <= BALL_SPEED_BOUND

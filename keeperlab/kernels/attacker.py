@@ -1263,18 +1263,18 @@ def queued_dash(state, p, command):
 
 
 @kernel
-def believes_kickable(state, p):
+def believes_kickable(state, p, reach):
     """``SelfObject::isKickable`` after ``updateKickableState`` (self_object.cpp:992-1001,
     1078-1115): the ball inside the kickable area less the sighting's buffer; a ball seen
     this cycle just outside that buffer (but inside the area) still counts when the player
     would need 10 or more cycles to reach it, when the goalie reaches it 7 cycles sooner, or
-    when the ball stops off the pitch by the first of their reach cycles."""
+    when the ball stops off the pitch by the first of their reach cycles. ``reach``: a
+    buffer for the interception candidates."""
     if self_kickable(state, p):
         return True
     distance = norm(state[BX] - state[p + PX], state[BY] - state[p + PY])
     if state[AV_BALL_COUNT] > 0.0 or distance >= KICKABLE_AREA - FORCE_KICKABLE_MARGIN:
         return False
-    reach = np.empty((INTERCEPT_CANDIDATES, N_FIELDS))
     self_intercept(state, p, False, -PITCH_HALF_LENGTH, reach, True)
     self_min = int(reach[0, I_CYCLE])
     opp_min = keeper_reach_for_opponent(state)
@@ -1288,9 +1288,16 @@ def believes_kickable(state, p):
 @kernel
 def attacker_command(state, command):
     """The attacker's body command for this cycle; returns its decision code (DECISION_*)."""
+    return attacker_command_with(state, command, np.empty((INTERCEPT_CANDIDATES, N_FIELDS)))
+
+
+@kernel
+def attacker_command_with(state, command, reach):
+    """:func:`attacker_command` with ``reach`` (float64[INTERCEPT_CANDIDATES, N_FIELDS]) for
+    its interception candidates, a buffer the caller keeps from cycle to cycle."""
     set_command(command, cmd.NONE, 0.0, 0.0)
     p = ATTACKER
-    kickable = believes_kickable(state, p)
+    kickable = believes_kickable(state, p, reach)
     if kickable and do_shoot(state, p, command):
         state[INTENTION] = NO_INTENTION
         return DECISION_SHOOT
@@ -1323,7 +1330,6 @@ def attacker_command(state, command):
     # the reach cycle is the first candidate's (the ball is not kickable): one search serves
     # both it and the interception, as far as Body_Intercept2009 can use it
     opp_min = keeper_reach_for_opponent(state)
-    reach = np.empty((INTERCEPT_CANDIDATES, N_FIELDS))
     n = self_intercept(state, p, False, -PITCH_HALF_LENGTH, reach, False, opp_min)
     self_min = int(reach[0, I_CYCLE])
     state[AV_SELF_MIN] = self_min  # the intercept neck's view reads this decision's table

@@ -49,6 +49,12 @@ def new_table():
 
 
 @kernel
+def reset_table(table):
+    """Empty ``table`` for a new decision (its rows are written before they are read)."""
+    table[0][:] = UNKNOWN
+
+
+@kernel
 def keeper_self_min(state):
     """The keeper's own reach cycle (``SelfInterceptV13``, :mod:`.self_intercept`)."""
     return self_reach_cycle(state, KEEPER, True, PITCH_HALF_LENGTH)

@@ -43,7 +43,7 @@ from .state import (
     WM_BX,
     WM_BY,
 )
-from .trial import BEHAVIOUR_AGENT2D, N_PATHS, policy_behaviour, step_cycle
+from .trial import BEHAVIOUR_AGENT2D, N_PATHS, new_scratch, policy_behaviour, step_cycle
 from .world_model import (
     BALL_DECAY_BELIEF,
     believed_state,
@@ -147,6 +147,7 @@ def play_out(states, rules, policy, repeats, world_rng, policy_rng):
     counts = np.zeros((n, N_OUTCOMES), dtype=np.int64)
     commands = np.zeros((2, 3))
     decisions = np.zeros(N_PATHS, dtype=np.int64)
+    scratch = new_scratch()
     for i in range(n):
         for _ in range(repeats):
             state = states[i].copy()
@@ -154,6 +155,6 @@ def play_out(states, rules, policy, repeats, world_rng, policy_rng):
             outcome = IN_GAME
             while outcome == IN_GAME:
                 outcome = step_cycle(state, rules, policy_behaviour(policy, policy_rng),
-                                     world_rng, commands, decisions)
+                                     world_rng, commands, decisions, scratch)
             counts[i, outcome] += 1
     return counts

@@ -31,7 +31,7 @@ from .perception import perceive
 from .referee import GOAL, IN_GAME, OUT_OF_TIME, reset_field
 from .state import CYCLE, KEEPER
 from .tiles import active_tiles, joint_index
-from .trial import BEHAVIOUR_NOOP, in_agent_start, new_state, step_cycle
+from .trial import BEHAVIOUR_NOOP, in_agent_start, new_scratch, new_state, step_cycle
 from .world_model import believed_state
 
 # learner vector layout
@@ -222,7 +222,7 @@ def learn_step(weights, traces, action, active, m, r, terminal, next_q, learner,
 
 
 @kernel
-def play_decision(state, rules, action, learner, world_rng, commands, decisions):
+def play_decision(state, rules, action, learner, world_rng, commands, decisions, scratch):
     """Play ``action`` for up to ``learner[INTERVAL]`` cycles; returns (outcome, cycles played,
     the decision's reward R)."""
     outcome = IN_GAME
@@ -230,7 +230,7 @@ def play_decision(state, rules, action, learner, world_rng, commands, decisions)
     weight = 1.0
     played = 0
     for _ in range(int(learner[INTERVAL])):
-        outcome = step_cycle(state, rules, action, world_rng, commands, decisions)
+        outcome = step_cycle(state, rules, action, world_rng, commands, decisions, scratch)
         played += 1
         total, weight = add_cycle_reward(total, weight, outcome, learner)
         if outcome != IN_GAME:
@@ -294,7 +294,7 @@ def next_decision(obs, r, cycles, terminal, coder_low, coder_width, coder_offset
 @kernel
 def sarsa_episode(state, rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks,
                   radix, weights, learner, learn, placement_rng, world_rng, policy_rng,
-                  commands, decisions, traces, obs, active, next_active, actions):
+                  commands, decisions, scratch, traces, obs, active, next_active, actions):
     """One trial with the Sarsa keeper (learning when ``learn``), counting its decisions per
     action into ``actions``; returns (outcome, cycles)."""
     clear_traces(traces[0], traces[1], traces[3])
@@ -302,7 +302,8 @@ def sarsa_episode(state, rules, coder_low, coder_width, coder_offsets, coder_til
     outcome = IN_GAME
     # HFO's NOOP steps: the agent's first decision comes after the start cycles
     while outcome == IN_GAME and in_agent_start(state, rules):
-        outcome = step_cycle(state, rules, BEHAVIOUR_NOOP, world_rng, commands, decisions)
+        outcome = step_cycle(state, rules, BEHAVIOUR_NOOP, world_rng, commands, decisions,
+                             scratch)
     if outcome != IN_GAME:
         return outcome, int(state[CYCLE])
     keeper_observation(state, rules, obs)
@@ -311,7 +312,7 @@ def sarsa_episode(state, rules, coder_low, coder_width, coder_offsets, coder_til
     while outcome == IN_GAME:
         actions[action] += 1
         outcome, played, r = play_decision(state, rules, action, learner, world_rng, commands,
-                                           decisions)
+                                           decisions, scratch)
         terminal = outcome != IN_GAME
         if not terminal:
             keeper_observation(state, rules, obs)
@@ -323,11 +324,11 @@ def sarsa_episode(state, rules, coder_low, coder_width, coder_offsets, coder_til
 
 @kernel
 def _scratch(weights, coder_offsets):
-    """Buffers of a run: state, commands, flowchart counts, traces, observation, the active
-    features of S and S' (one slot per variable and tiling, and one for the bias), and the
-    decisions per action."""
+    """Buffers of a run: state, commands, flowchart counts, the cycle's work buffers
+    (:func:`.trial.new_scratch`), traces, observation, the active features of S and S' (one
+    slot per variable and tiling, and one for the bias), and the decisions per action."""
     slots = coder_offsets.size + 1
-    return (new_state(), np.zeros((2, 3)), np.zeros(N_PATHS, dtype=np.int64),
+    return (new_state(), np.zeros((2, 3)), np.zeros(N_PATHS, dtype=np.int64), new_scratch(),
             new_traces(weights.size), np.zeros(N_VARIABLES), np.zeros(slots, dtype=np.int64),
             np.zeros(slots, dtype=np.int64), np.zeros(N_ACTIONS, dtype=np.int64))
 
@@ -338,7 +339,7 @@ def sarsa_run(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, 
     """``episodes`` consecutive trials of the Sarsa keeper (``weights`` updated in place when
     ``learn``); returns outcomes, trial lengths and the decisions per action (MOVE,
     INTERCEPT)."""
-    state, commands, decisions, traces, obs, active, next_active, actions = _scratch(
+    state, commands, decisions, scratch, traces, obs, active, next_active, actions = _scratch(
         weights, coder_offsets)
     outcomes = np.zeros(episodes, dtype=np.int64)
     cycles = np.zeros(episodes, dtype=np.int64)
@@ -346,7 +347,7 @@ def sarsa_run(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, 
         outcomes[e], cycles[e] = sarsa_episode(
             state, rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
             weights, learner, learn, placement_rng, world_rng, policy_rng, commands, decisions,
-            traces, obs, active, next_active, actions)
+            scratch, traces, obs, active, next_active, actions)
     return outcomes, cycles, actions
 
 
@@ -358,7 +359,7 @@ def sarsa_train(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks
     appended to the curve; the run has converged once the cumulative mean of the curve moved
     by less than ``tolerance`` at each of the last ``patience`` windows and at least
     ``min_episodes`` were played. Returns (outcomes, cycles, curve, episodes, converged)."""
-    state, commands, decisions, traces, obs, active, next_active, actions = _scratch(
+    state, commands, decisions, scratch, traces, obs, active, next_active, actions = _scratch(
         weights, coder_offsets)
     outcomes = np.zeros(max_episodes, dtype=np.int64)
     cycles = np.zeros(max_episodes, dtype=np.int64)
@@ -372,7 +373,7 @@ def sarsa_train(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks
         outcomes[e], cycles[e] = sarsa_episode(
             state, rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
             weights, learner, True, placement_rng, world_rng, policy_rng, commands, decisions,
-            traces, obs, active, next_active, actions)
+            scratch, traces, obs, active, next_active, actions)
         played = e + 1
         if outcomes[e] != GOAL:
             saves += 1

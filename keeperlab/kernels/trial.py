@@ -12,7 +12,7 @@ import numpy as np
 
 from . import commands as cmd
 from . import params as rp
-from .attacker import attacker_command
+from .attacker import attacker_command_with
 from .attacker_view import (
     believed_keeper,
     look,
@@ -22,12 +22,14 @@ from .attacker_view import (
 )
 from .geometry import direction_deg, normalize_deg
 from .goalie import N_PATHS, agent2d_goalie_command
-from .intercept_table import new_table
+from .intercept_table import new_table, reset_table
 from .jit import kernel
 from .keeper_actions import INTERCEPT, MOVE, keeper_action_command
 from .perception import perceive
 from .physics import advance, apply_command, recover_stamina, resolve_collisions
 from .referee import IN_GAME, analyse, reset_field
+from .self_intercept import MAX_CANDIDATES as INTERCEPT_CANDIDATES
+from .self_intercept import N_FIELDS
 from .skills import turn_to_angle, update_recover_mode
 from .state import (
     ATTACKER,
@@ -69,6 +71,15 @@ def new_state():
 
 
 @kernel
+def new_scratch():
+    """The buffers a cycle's decisions work in, made once for a run of cycles rather than in
+    every cycle: the state as an agent believes it, the keeper's interception table
+    (:mod:`.intercept_table`) and the attacker's interception candidates
+    (:mod:`.self_intercept`). Nothing is carried in them from one cycle to the next."""
+    return np.empty(STATE_SIZE), new_table(), np.empty((INTERCEPT_CANDIDATES, N_FIELDS))
+
+
+@kernel
 def in_agent_start(state, rules):
     """The first cycles of a trial, in which a keeper behind HFO's agent interface is still
     taking HFO's NOOP steps (``TrialRules.agent_start_noops``)."""
@@ -91,22 +102,23 @@ def keeper_command(state, rules, behaviour, command, table):
 
 
 @kernel
-def decide(state, rules, behaviour, commands):
+def decide(state, rules, behaviour, commands, scratch):
     """Both agents' body commands for this cycle, each decided on what it perceives
     (``TrialRules.perception``): with "world" the keeper on its world model and the attacker
     on its belief of the ball (searching for it while it is lost), with "quantised" both on
     what they see this cycle, with "full" both on the true state. The attacker's queued
     intention is carried back into the true state. The keeper's decision and its view read
-    one interception table (:mod:`.intercept_table`). Returns the keeper's flowchart path."""
+    one interception table (:mod:`.intercept_table`). ``scratch``: :func:`new_scratch`'s
+    buffers. Returns the keeper's flowchart path."""
     mode = rules[rp.PERCEPTION]
-    table = new_table()
+    seen, table, reach = scratch
+    reset_table(table)
     if mode == rp.PERCEPTION_FULL:
-        attacker_command(state, commands[0])
+        attacker_command_with(state, commands[0], reach)
         return keeper_command(state, rules, behaviour, commands[1], table)
-    seen = np.empty_like(state)
     if mode == rp.PERCEPTION_QUANTISED:
         perceive(state, ATTACKER, seen)
-        attacker_command(seen, commands[0])
+        attacker_command_with(seen, commands[0], reach)
         state[INTENTION:INTENTION + N_INTENTION] = seen[INTENTION:INTENTION + N_INTENTION]
         perceive(state, KEEPER, seen)
     else:
@@ -117,7 +129,7 @@ def decide(state, rules, behaviour, commands):
             attacker_believed_state(state, seen)
             if mode == rp.PERCEPTION_LIBRCSC:
                 believed_keeper(state, seen)
-            decision = attacker_command(seen, commands[0])
+            decision = attacker_command_with(seen, commands[0], reach)
             state[INTENTION:INTENTION + N_INTENTION] = seen[INTENTION:INTENTION + N_INTENTION]
             state[AV_SELF_MIN], state[AV_OPP_MIN] = seen[AV_SELF_MIN], seen[AV_OPP_MIN]
         if mode == rp.PERCEPTION_LIBRCSC:
@@ -142,12 +154,13 @@ def search_ball(state, p, command):
 
 
 @kernel
-def step_cycle(state, rules, behaviour, world_rng, commands, decisions):
+def step_cycle(state, rules, behaviour, world_rng, commands, decisions, scratch):
     """Advance the trial one cycle with the keeper playing ``behaviour``; returns the outcome.
 
     ``commands`` is a float64[2, 3] scratch buffer that receives the attacker's (row 0) and the
     keeper's (row 1) body command of this cycle; ``decisions`` (int64[N_PATHS]) counts the
-    Agent2D flowchart paths taken.
+    Agent2D flowchart paths taken; ``scratch`` holds the decisions' work buffers
+    (:func:`new_scratch`).
     """
     noise = rules[rp.NOISE]
     update_recover_mode(state, ATTACKER)
@@ -162,7 +175,7 @@ def step_cycle(state, rules, behaviour, world_rng, commands, decisions):
         if rules[rp.OPPONENT_CONTROL] > 0.0:
             keeper_opponent_control(state)
             attacker_opponent_control(state, mode == rp.PERCEPTION_LIBRCSC)
-    path = decide(state, rules, behaviour, commands)
+    path = decide(state, rules, behaviour, commands, scratch)
     if path >= 0:
         decisions[path] += 1
     apply_command(state, ATTACKER, commands[0], world_rng, noise)
@@ -184,13 +197,14 @@ def policy_behaviour(policy, policy_rng):
 
 
 @kernel
-def run_trial(state, rules, policy, placement_rng, world_rng, policy_rng, commands, decisions):
+def run_trial(state, rules, policy, placement_rng, world_rng, policy_rng, commands, decisions,
+              scratch):
     """Reset the field and play one trial to its end; returns (outcome, cycles)."""
     reset_field(state, rules, placement_rng)
     outcome = IN_GAME
     while outcome == IN_GAME:
         outcome = step_cycle(state, rules, policy_behaviour(policy, policy_rng), world_rng,
-                             commands, decisions)
+                             commands, decisions, scratch)
     return outcome, int(state[CYCLE])
 
 
@@ -206,9 +220,10 @@ def run_trials(rules, policy, episodes, placement_rng, world_rng, policy_rng):
     decisions = np.zeros(N_PATHS, dtype=np.int64)
     outcomes = np.zeros(episodes, dtype=np.int64)
     cycles = np.zeros(episodes, dtype=np.int64)
+    scratch = new_scratch()
     for e in range(episodes):
         outcomes[e], cycles[e] = run_trial(state, rules, policy, placement_rng, world_rng,
-                                           policy_rng, commands, decisions)
+                                           policy_rng, commands, decisions, scratch)
     return outcomes, cycles, decisions
 
 
@@ -236,6 +251,7 @@ def record_trials(rules, policy, episodes, placement_rng, world_rng, policy_rng)
     decisions = np.zeros(N_PATHS, dtype=np.int64)
     outcomes = np.zeros(episodes, dtype=np.int64)
     cycles = np.zeros(episodes, dtype=np.int64)
+    scratch = new_scratch()
     for e in range(episodes):
         reset_field(state, rules, placement_rng)
         outcome = IN_GAME
@@ -248,7 +264,7 @@ def record_trials(rules, policy, episodes, placement_rng, world_rng, policy_rng)
                 n += 1
                 break
             behaviour = policy_behaviour(policy, policy_rng)
-            outcome = step_cycle(state, rules, behaviour, world_rng, commands, decisions)
+            outcome = step_cycle(state, rules, behaviour, world_rng, commands, decisions, scratch)
             rows[n, STATE_SIZE:STATE_SIZE + 3] = commands[0]
             rows[n, STATE_SIZE + 3:STATE_SIZE + 6] = commands[1]
             rows[n, STATE_SIZE + 6] = behaviour

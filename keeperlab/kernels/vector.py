@@ -12,18 +12,18 @@ from .goalie import N_PATHS
 from .jit import kernel
 from .referee import IN_GAME, reset_field
 from .sarsa import keeper_observation, reward
-from .trial import BEHAVIOUR_NOOP, in_agent_start, step_cycle
+from .trial import BEHAVIOUR_NOOP, in_agent_start, new_scratch, step_cycle
 
 
 @kernel
-def reset_trial(state, rules, rng, commands, decisions):
+def reset_trial(state, rules, rng, commands, decisions, scratch):
     """``GoalkeeperEnv.reset``'s loop: HFO's resetField, then the agent's NOOP start cycles;
     a trial that ends during them is replaced by the next one (HFO's agent never sees it)."""
     while True:
         reset_field(state, rules, rng)
         outcome = IN_GAME
         while outcome == IN_GAME and in_agent_start(state, rules):
-            outcome = step_cycle(state, rules, BEHAVIOUR_NOOP, rng, commands, decisions)
+            outcome = step_cycle(state, rules, BEHAVIOUR_NOOP, rng, commands, decisions, scratch)
         if outcome == IN_GAME:
             return
 
@@ -40,9 +40,10 @@ def reset_all(states, rules, rngs, obs):
     """Reset every trial; the first observations into ``obs`` (float32[n, 6])."""
     commands = np.zeros((2, 3))
     decisions = np.zeros(N_PATHS, dtype=np.int64)
+    scratch = new_scratch()
     buffer = np.zeros(obs.shape[1])
     for i in range(states.shape[0]):
-        reset_trial(states[i], rules, rngs[i], commands, decisions)
+        reset_trial(states[i], rules, rngs[i], commands, decisions, scratch)
         _observe(states[i], rules, buffer, obs, i)
 
 
@@ -56,11 +57,12 @@ def step_all(states, rules, rngs, actions, interval, pending, obs, rewards, term
     step."""
     commands = np.zeros((2, 3))
     decisions = np.zeros(N_PATHS, dtype=np.int64)
+    scratch = new_scratch()
     buffer = np.zeros(obs.shape[1])
     for i in range(states.shape[0]):
         state = states[i]
         if pending[i]:
-            reset_trial(state, rules, rngs[i], commands, decisions)
+            reset_trial(state, rules, rngs[i], commands, decisions, scratch)
             pending[i] = False
             rewards[i] = 0.0
             terminated[i] = False
@@ -68,7 +70,7 @@ def step_all(states, rules, rngs, actions, interval, pending, obs, rewards, term
         else:
             outcome = IN_GAME
             for _ in range(interval):
-                outcome = step_cycle(state, rules, actions[i], rngs[i], commands, decisions)
+                outcome = step_cycle(state, rules, actions[i], rngs[i], commands, decisions, scratch)
                 if outcome != IN_GAME:
                     break
             rewards[i] = reward(outcome)
