@@ -33,9 +33,17 @@ def normalise_y(y):
 @kernel
 def observe(state, out):
     """Write the six normalised variables (order of ``VARIABLE_NAMES``) into ``out``."""
-    out[0] = normalise_x(state[BX])
-    out[1] = normalise_y(state[BY])
-    out[2] = normalise_x(state[KEEPER + PX])
-    out[3] = normalise_y(state[KEEPER + PY])
-    out[4] = normalise_x(state[ATTACKER + PX])
-    out[5] = normalise_y(state[ATTACKER + PY])
+    observe_positions(state[BX], state[BY], state[KEEPER + PX], state[KEEPER + PY],
+                      state[ATTACKER + PX], state[ATTACKER + PY], out)
+
+
+@kernel
+def observe_positions(bx, by, kx, ky, ax, ay, out):
+    """:func:`observe` of the ball at (bx, by), the keeper at (kx, ky) and the attacker at
+    (ax, ay) (global frame, m)."""
+    out[0] = normalise_x(bx)
+    out[1] = normalise_y(by)
+    out[2] = normalise_x(kx)
+    out[3] = normalise_y(ky)
+    out[4] = normalise_x(ax)
+    out[5] = normalise_y(ay)

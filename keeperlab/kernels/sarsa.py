@@ -25,14 +25,13 @@ import numpy as np
 
 from .goalie import N_PATHS
 from .jit import kernel
-from .observation import N_VARIABLES, observe
+from .observation import N_VARIABLES, observe, observe_positions
 from .params import PERCEPTION, PERCEPTION_FULL, PERCEPTION_QUANTISED
 from .perception import perceive
 from .referee import GOAL, IN_GAME, OUT_OF_TIME, reset_field
-from .state import CYCLE, KEEPER
+from .state import CYCLE, KEEPER, PX, PY, WM_AX, WM_AY, WM_BX, WM_BY
 from .tiles import active_tiles, joint_index
 from .trial import BEHAVIOUR_NOOP, in_agent_start, new_scratch, new_state, step_cycle
-from .world_model import believed_state
 
 # learner vector layout
 (ALPHA, GAMMA, LAMBDA, EPSILON, TRACES, INTERVAL, CUTOFF, REPRESENTATION, DISCOUNT, CUT, BIAS,
@@ -83,12 +82,14 @@ def keeper_observation(state, rules, obs):
     if mode == PERCEPTION_FULL:
         observe(state, obs)
         return
-    seen = np.empty_like(state)
     if mode == PERCEPTION_QUANTISED:
+        seen = np.empty_like(state)
         perceive(state, KEEPER, seen)
-    else:
-        believed_state(state, seen)
-    observe(seen, obs)
+        observe(seen, obs)
+        return
+    # the world model's ball and attacker (what believed_state puts in), the keeper itself
+    observe_positions(state[WM_BX], state[WM_BY], state[KEEPER + PX], state[KEEPER + PY],
+                      state[WM_AX], state[WM_AY], obs)
 
 
 @kernel
