@@ -338,7 +338,8 @@ def clear_seen_directions(state, face, width):
     inside the cone, less a buffer of 2.5 deg on each side (3.5 deg after a move of more
     than 0.5 m, ``lastMove``: the sensed speed, quantised to 0.01 m/cycle, over the decay),
     were seen now. A grid direction's bin is its own index less one (the bins start 0.5 deg
-    past the grid)."""
+    past the grid). (librcsc drops the last move after a collision it estimates; that, and
+    the 3.5 deg it would then not add, is not modelled.)"""
     a = ATTACKER
     sensed = np.rint(norm(state[a + PVX], state[a + PVY]) / SENSE_SPEED_STEP) * SENSE_SPEED_STEP
     buf = DIR_BUFFER + (DIR_BUFFER_MOVING if sensed / PLAYER_DECAY > LAST_MOVE_FAST else 0.0)
