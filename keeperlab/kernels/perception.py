@@ -11,6 +11,8 @@ modelled. Positions are global-frame metres.
 
 import math
 
+import numpy as np
+
 from .geometry import norm
 from .jit import kernel
 from .state import ATTACKER, BX, BY, KEEPER, PX, PY
@@ -25,6 +27,50 @@ def quantise(value, step):
     return math.floor(value / step + 0.5) * step
 
 
+# The reported distance depends on the distance only through round(ln d / 0.1), and the
+# reported direction is a whole degree: both are read from tables of the very expressions
+# (built by these kernels, so every entry has the bits the expression gives).
+LOG_STEPS_MIN, LOG_STEPS_MAX = -100, 100  # round(ln d / 0.1): d from 4.5e-5 m to 2.2e4 m
+
+
+@kernel
+def _seen_distance_of_steps(steps):
+    return quantise(math.exp(steps * QUANTIZE_STEP), DISTANCE_STEP)
+
+
+@kernel
+def _seen_distance_table():
+    out = np.empty(LOG_STEPS_MAX - LOG_STEPS_MIN + 1)
+    for k in range(LOG_STEPS_MIN, LOG_STEPS_MAX + 1):
+        out[k - LOG_STEPS_MIN] = _seen_distance_of_steps(k)
+    return out
+
+
+@kernel
+def _direction_tables():
+    """cos and sin of every whole degree from -180 to 180, as radians(degree) gives them."""
+    out = np.empty((2, 361))
+    for k in range(-180, 181):
+        rad = math.radians(k * DIRECTION_STEP)
+        out[0, k + 180] = math.cos(rad)
+        out[1, k + 180] = math.sin(rad)
+    return out
+
+
+SEEN_DISTANCE = _seen_distance_table()
+DIRECTION_COS_SIN = _direction_tables()
+
+
+@kernel
+def seen_distance(d):
+    """rcssserver's reported distance of an object ``d`` m away (d > 0):
+    q(exp(q(ln d, 0.1)), 0.1)."""
+    steps = math.floor(math.log(d) / QUANTIZE_STEP + 0.5)  # q(ln d, 0.1) / 0.1
+    if LOG_STEPS_MIN <= steps <= LOG_STEPS_MAX:
+        return SEEN_DISTANCE[steps - LOG_STEPS_MIN]
+    return _seen_distance_of_steps(steps)
+
+
 @kernel
 def seen_position(viewer_x, viewer_y, x, y):
     """Where a viewer at (viewer_x, viewer_y) believes an object at (x, y) is."""
@@ -33,9 +79,10 @@ def seen_position(viewer_x, viewer_y, x, y):
     d = norm(dx, dy)
     if d <= 0.0:
         return x, y
-    seen_d = quantise(math.exp(quantise(math.log(d), QUANTIZE_STEP)), DISTANCE_STEP)
-    seen_dir = math.radians(quantise(math.degrees(math.atan2(dy, dx)), DIRECTION_STEP))
-    return viewer_x + seen_d * math.cos(seen_dir), viewer_y + seen_d * math.sin(seen_dir)
+    seen_d = seen_distance(d)
+    degree = math.floor(math.degrees(math.atan2(dy, dx)) / DIRECTION_STEP + 0.5) + 180
+    return (viewer_x + seen_d * DIRECTION_COS_SIN[0, degree],
+            viewer_y + seen_d * DIRECTION_COS_SIN[1, degree])
 
 
 @kernel

@@ -66,7 +66,7 @@ from .intercept import (
     KICKABLE_ERROR_RATE,
 )
 from .jit import kernel
-from .perception import QUANTIZE_STEP, quantise, seen_position
+from .perception import quantise, seen_distance, seen_position
 from .state import (
     AK_KNOWN,
     AK_POS_COUNT,
@@ -193,7 +193,7 @@ def _seen_velocity(kx, ky, kvx, kvy, x, y, vx, vy):
         return vx, vy
     ex, ey = dx / d, dy / d
     rvx, rvy = vx - kvx, vy - kvy
-    seen_d = quantise(math.exp(quantise(math.log(d), QUANTIZE_STEP)), 0.1)
+    seen_d = seen_distance(d)
     dist_chg = seen_d * quantise((rvx * ex + rvy * ey) / d, DIST_CHANGE_STEP)
     dir_chg = quantise(math.degrees((rvy * ex - rvx * ey) / d), DIR_CHANGE_STEP)
     lateral = math.radians(dir_chg) * seen_d
