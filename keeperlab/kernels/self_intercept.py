@@ -85,6 +85,9 @@ NO_OPPONENT = 1000  # an opponent's reach beyond any search: self_intercept sear
 CONTROL_BUFFER = 0.15  # m, control_area_buf
 SHORT_STEPS = 5  # MAX_SHORT_STEP
 MIN_TURN_THRESHOLD = 12.5  # deg, MIN_TURN_THR
+# cos(12.5 deg) and a margin far above the rounding of the angles (1e-9 in the cosine, about
+# 3e-7 deg): a direction whose cosine to the body exceeds it is within MIN_TURN_THRESHOLD
+FACING_COS = math.cos(math.radians(MIN_TURN_THRESHOLD)) + 1e-9
 BACK_DASH_ANGLE = 100.0  # deg, BACK_DASH_THR_ANGLE
 GOALIE_BACK_DASH_CYCLES = 15
 GOALIE_BACK_DASH_GOAL_DISTANCE = 21.0  # m
@@ -104,6 +107,10 @@ ONE_DASH_CONTROL_MARGIN = 0.075  # m inside the control area (predictOneDashAdju
 ONE_DASH_STOP_MARGIN = 1.1  # predictNoDash: the kick must beat the ball's speed by 10 %
 TRAP_FORWARD = PLAYER_SIZE + 0.5 * KICKABLE_MARGIN + BALL_SIZE  # 0.735 m, best_ctrl_dist_forward
 TRAP_BACKWARD = PLAYER_SIZE + 0.3 * KICKABLE_MARGIN + BALL_SIZE  # 0.595 m, best_ctrl_dist_backward
+_H = math.sqrt(0.5)
+# (cos, sin) of the eight one-dash directions off the body, -180 to 135 deg
+ONE_DASH_TURNS = ((-1.0, 0.0), (-_H, -_H), (0.0, -1.0), (_H, -_H), (1.0, 0.0), (_H, _H),
+                  (0.0, 1.0), (-_H, _H))
 
 
 @kernel
@@ -290,7 +297,15 @@ def _one_dash(state, p, control, bx, by, out, n):
     best_power = best_dir = best_dist = best_stamina = best_x = best_y = 0.0
     safety = max(control - 0.2 - norm(state[BVX], state[BVY]) * BALL_RAND,
                  PLAYER_SIZE + BALL_SIZE + 0.4 * KICKABLE_MARGIN)
+    cb, sb = unit_deg(body)
     for k in range(8):
+        # a direction whose line passes the ball farther than any power can reach is left
+        # out on the body's unit vector turned by k x 45 deg, which differs from the exact
+        # one by rounding only (far below the 1e-9 m kept as a margin)
+        rc, rs = ONE_DASH_TURNS[k]
+        if abs(-(bx - mx) * (cb * rs + sb * rc) + (by - my) * (cb * rc - sb * rs)) > \
+                control_buf + 1e-9:
+            continue
         direction = -180.0 + DASH_ANGLE_STEP * k
         angle = body + direction
         rate = DASH_POWER_RATE * effort * dash_direction_rate(direction)
@@ -433,8 +448,14 @@ def _more_cycles(state, p, goalie, toward_goal, out, n, start, first, first_only
             if first_only:
                 return n
             continue
-        target = direction_deg(bx - ix, by - iy)
-        error = abs(normalize_deg(target - body))
+        if (bx - ix) * body_x + (by - iy) * body_y > d * FACING_COS:
+            # the ball's point lies within 12.5 deg of the body by a margin no rounding
+            # reaches: no turn and no back dash, the direction itself is not needed
+            target = body
+            error = 0.0
+        else:
+            target = direction_deg(bx - ix, by - iy)
+            error = abs(normalize_deg(target - body))
         margin = MIN_TURN_THRESHOLD  # enough for a ball within it: no turn, no back dash
         if error > MIN_TURN_THRESHOLD:
             margin = max(MIN_TURN_THRESHOLD, math.degrees(math.asin(
