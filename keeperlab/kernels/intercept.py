@@ -29,7 +29,7 @@ from ..constants import (
     PLAYER_REAL_SPEED_MAX,
     REACH_MAX_CYCLES,
 )
-from .geometry import direction_deg, norm, normalize_deg
+from .geometry import direction_deg, norm, normalize_deg, unit_deg
 from .jit import kernel
 from .state import ATTACKER, AV_BALL_COUNT, BODY, BVX, BVY, BX, BY, PVX, PVY, PX, PY
 
@@ -198,6 +198,8 @@ BALL_CACHE_CYCLES = 30  # InterceptTable::MAX_CYCLE (intercept_table.cpp:53)
 BALL_CACHE_STOP_SPEED = 0.01  # m/cycle, from the 5th cycle (intercept_table.cpp:358-364)
 BALL_CACHE_MARGIN = 5.0  # m beyond the pitch (intercept_table.cpp:334-339)
 OPPONENT_TURN_MARGIN = 12.0  # deg (player_intercept.cpp:214)
+# cos(12 deg) and a margin (1e-9, about 3e-7 deg) far above the rounding of the angles
+OPPONENT_FACING_COS = math.cos(math.radians(OPPONENT_TURN_MARGIN)) + 1e-9
 OPPONENT_FAR_MARGIN = 0.5  # m (player_intercept.cpp:117-120)
 OPPONENT_FINAL_SHRINK = 0.03  # of the opponent's distance from the observer (:358-361)
 KICKABLE_ERROR_RATE = 0.02  # check_player_kickable's distance error rates (world_model.cpp:3567-3572)
@@ -254,14 +256,18 @@ def _opponent_control(goalie, x, y):
 
 
 @kernel
-def _opponent_turns(px, py, vx, vy, body, cycle, control, tx, ty):
+def _opponent_turns(px, py, vx, vy, body, body_x, body_y, cycle, control, tx, ty):
     """``PlayerIntercept::predictTurnCycle`` (player_intercept.cpp:185-239): at most one
     turn, needed when the target is off the body by more than max(12 deg, asin(control /
     distance)) from the inertia point after ``cycle`` cycles (a target within 5 m and behind
-    is faced with the back)."""
+    is faced with the back). (body_x, body_y): the body's unit vector."""
     f = player_travel_factor(cycle)
     dx, dy = tx - (px + vx * f), ty - (py + vy * f)
     d = norm(dx, dy)
+    along = dx * body_x + dy * body_y
+    if along > d * OPPONENT_FACING_COS or (d < BACK_DASH_DISTANCE and
+                                            along < -d * OPPONENT_FACING_COS):
+        return 0  # within 12 deg of the body (or of its back, near) by more than rounding
     angle = abs(normalize_deg(direction_deg(dx, dy) - body))
     if d < BACK_DASH_DISTANCE and angle > 90.0:
         angle = 180.0 - angle
@@ -307,13 +313,14 @@ def player_reach_cycle(state, p, goalie, observer):
         ux, uy = state[BVX] / speed, state[BVY] / speed
     lateral = abs(-(px - bx) * uy + (py - by) * ux)
     start = int(math.floor(lateral / PLAYER_REAL_SPEED_MAX))
+    body_x, body_y = unit_deg(body)
     for cycle in range(start, size):
         f = ball_travel_factor(cycle)
         tx, ty = bx + bvx * f, by + bvy * f
         control = _opponent_control(goalie, tx, ty)
         if control + PLAYER_REAL_SPEED_MAX * cycle + OPPONENT_FAR_MARGIN < norm(tx - px, ty - py):
             continue
-        turns = _opponent_turns(px, py, vx, vy, body, cycle, control, tx, ty)
+        turns = _opponent_turns(px, py, vx, vy, body, body_x, body_y, cycle, control, tx, ty)
         dashes = cycle - turns
         if dashes < 0:
             continue
@@ -325,7 +332,7 @@ def player_reach_cycle(state, p, goalie, observer):
     f = ball_travel_factor(size - 1)
     tx, ty = bx + bvx * f, by + bvy * f
     control = _opponent_control(goalie, tx, ty)
-    turns = _opponent_turns(px, py, vx, vy, body, 100, control, tx, ty)
+    turns = _opponent_turns(px, py, vx, vy, body, body_x, body_y, 100, control, tx, ty)
     g = player_travel_factor(100)
     gap = norm(tx - (px + vx * g), ty - (py + vy * g)) - control - \
         OPPONENT_FINAL_SHRINK * from_observer
