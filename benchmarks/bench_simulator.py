@@ -1,9 +1,12 @@
 """Simulator speed: compile time, cycles/s and trials/s per keeper, a 30 x 50 study, and the
 ratio against a pure-Python run of the same kernels (NUMBA_DISABLE_JIT=1).
 
-    python benchmarks/bench_simulator.py [--episodes 1500] [--json]
+    python benchmarks/bench_simulator.py [--episodes 1500] [--rounds 3] [--json]
 
-All numbers come from one run on this machine; compare ratios, not absolute times.
+All numbers come from one run on this machine; compare ratios, not absolute times. Every
+cycle rate is the best of ``--rounds`` rounds that play the same trials, the keepers (and the
+fidelity options) alternating within each round, so that a burst of load elsewhere on the
+machine does not decide a row.
 """
 
 import argparse
@@ -55,18 +58,21 @@ FIDELITY = {
 DEFAULT = "both agents' world models (default)"
 
 
-def fidelity_costs(episodes):
+def fidelity_costs(episodes, rounds):
     """cycles/s of the random and Agent2D keepers under each optional fidelity feature, and
-    its ratio to the default rules, in one run."""
+    its ratio to the default rules, in one run (the best of ``rounds`` alternating rounds)."""
     from keeperlab import TrialRules, simulate
 
     costs = {}
     for keeper in ("random", "agent2d"):
-        rates = {}
-        for name, options in FIDELITY.items():
-            rules = TrialRules(**options)
-            simulate(keeper, episodes=5, seed=0, rules=rules)  # compile / load
-            rates[name] = simulate(keeper, episodes=episodes, seed=1, rules=rules).cycles_per_second
+        rates = dict.fromkeys(FIDELITY, 0.0)
+        for options in FIDELITY.values():
+            simulate(keeper, episodes=5, seed=0, rules=TrialRules(**options))  # compile / load
+        for _ in range(rounds):
+            for name, options in FIDELITY.items():
+                rate = simulate(keeper, episodes=episodes, seed=1,
+                                rules=TrialRules(**options)).cycles_per_second
+                rates[name] = max(rates[name], rate)
         default = rates[DEFAULT]
         costs[keeper] = {name: {"cycles_per_second": rate, "ratio_to_default": rate / default}
                          for name, rate in rates.items()}
@@ -76,6 +82,7 @@ def fidelity_costs(episodes):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=1500)
+    parser.add_argument("--rounds", type=int, default=3, help="best of this many rounds")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
 
@@ -85,14 +92,17 @@ def main():
     cold, warm = compile_seconds()
     warm_up()
     report = {"compile_seconds_cold_cache": cold, "load_seconds_warm_cache": warm, "keepers": {}}
-    for keeper in sorted(KEEPERS):
-        result = simulate(keeper, episodes=args.episodes, seed=1)
-        report["keepers"][keeper] = {
-            "cycles_per_second": result.cycles_per_second,
-            "trials_per_second": result.episodes / result.seconds,
-            "success_rate": result.success_rate,
-            "mean_cycles": float(result.cycles.mean()),
-        }
+    for _ in range(args.rounds):
+        for keeper in sorted(KEEPERS):
+            result = simulate(keeper, episodes=args.episodes, seed=1)
+            best = report["keepers"].get(keeper)
+            if best is None or result.cycles_per_second > best["cycles_per_second"]:
+                report["keepers"][keeper] = {
+                    "cycles_per_second": result.cycles_per_second,
+                    "trials_per_second": result.episodes / result.seconds,
+                    "success_rate": result.success_rate,
+                    "mean_cycles": float(result.cycles.mean()),
+                }
     start = time.perf_counter()
     for experiment in range(30):
         simulate("random", episodes=50, seed=experiment)
@@ -103,7 +113,7 @@ def main():
     report["training_episodes"] = training.episodes
     report["agent2d_over_random_speed"] = (report["keepers"]["agent2d"]["cycles_per_second"]
                                            / report["keepers"]["random"]["cycles_per_second"])
-    report["fidelity"] = fidelity_costs(args.episodes // 3)
+    report["fidelity"] = fidelity_costs(args.episodes // 3, args.rounds)
     python_rate = pure_python(3)
     report["pure_python_cycles_per_second"] = python_rate
     report["jit_over_pure_python"] = report["keepers"]["random"]["cycles_per_second"] / python_rate
