@@ -2,6 +2,7 @@
 direction bins, the belief seen, felt, predicted and forgotten, the necks' choices, and the
 default perception left as it was."""
 
+import numba
 import numpy as np
 import pytest
 from builders import make_state
@@ -170,3 +171,56 @@ def test_the_intercept_neck_option_plays_whole_trials():
     result = simulate("intercept", 20, seed=3, rules=rules)
     assert (result.outcomes == simulate("intercept", 20, seed=3, rules=rules).outcomes).all()
     assert not (result.cycles == simulate("intercept", 20, seed=3).cycles).all()
+
+
+@numba.njit
+def _scan_by_the_source(state, next_body, mx, my, view, pitch):
+    """Neck_ScanField's walk as the source writes it: every face that beats the best so far
+    has its pitch tested by the full test (``_pitch_ok``)."""
+    width = av.SYNCH_CONE[view]
+    size = av.SCAN_WINDOW[view]
+    half_range = 0.5 * (width - 7.5)
+    angle = av.rcsc_normalize_deg(av.rcsc_normalize_deg(next_body) + (-90.0 - 0.5 * width))
+    window = np.empty(size)
+    total = 0.0
+    for j in range(size):
+        window[j] = av.dir_count(state, angle)
+        total += window[j]
+        angle = av.rcsc_normalize_deg(angle + 5.0)
+    best, face = 0.0, next_body
+    for k in range(av.SCAN_CANDIDATES):
+        candidate = av.rcsc_normalize_deg(angle - half_range)
+        if total > best and (not pitch or av._pitch_ok(mx, my, candidate, width)):
+            best, face = total, candidate
+        total -= window[k % size]
+        angle = av.rcsc_normalize_deg(angle + 5.0)
+        window[k % size] = av.dir_count(state, angle)
+        total += window[k % size]
+    return face
+
+
+@numba.njit
+def _scan_mismatches(states, bodies, xs, ys, views):
+    bad = 0
+    for i in range(bodies.size):
+        for pitch in (False, True):
+            if av.scan_field(states[i], bodies[i], xs[i], ys[i], views[i], pitch) != \
+                    _scan_by_the_source(states[i], bodies[i], xs[i], ys[i], views[i], pitch):
+                bad += 1
+    return bad
+
+
+def test_scan_field_decides_the_pitch_test_as_the_full_test_does():
+    """The pitch test on turned unit vectors where it is sure: the same face, bit for bit,
+    as the full test of every face that beats the best (random count tables, some sparse,
+    some flat; positions over the whole pitch, next to its lines too)."""
+    rng = np.random.default_rng(11)
+    n = 40_000
+    states = np.zeros((n, S.STATE_SIZE))
+    counts = rng.integers(0, 11, size=(n, S.N_DIR_BINS)).astype(float)
+    counts[: n // 4] *= rng.random((n // 4, S.N_DIR_BINS)) < 0.3
+    counts[n // 4: n // 3] = 10.0
+    states[:, S.DIR_COUNT:S.DIR_COUNT + S.N_DIR_BINS] = counts
+    bodies = rng.uniform(-200.0, 200.0, n)
+    xs, ys = rng.uniform(-56.0, 56.0, n), rng.uniform(-38.0, 38.0, n)
+    assert _scan_mismatches(states, bodies, xs, ys, rng.integers(0, 3, n)) == 0

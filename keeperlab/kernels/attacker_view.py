@@ -393,6 +393,47 @@ def _pitch_ok(mx, my, angle, width):
     return True
 
 
+# cos and sin of 5 deg and of each view's half width: the faces' unit vectors are turned by
+# them, to within rounding, for the pitch test's sure cases (:func:`_pitch_verdict`)
+SCAN_STEP_TURN = (math.cos(math.radians(DIR_STEP)), math.sin(math.radians(DIR_STEP)))
+SCAN_EDGE_TURN = tuple([(math.cos(math.radians(0.5 * w)), math.sin(math.radians(0.5 * w)))
+                        for w in SYNCH_CONE])
+PITCH_TEST_MARGIN = 1e-9  # m: far above the rounding of a turned unit vector times 20 m
+
+
+@kernel
+def _point_verdict(x, y, margin):
+    """Whether the pitch test's point (x, y) lies inside the pitch ``margin`` m beyond its
+    lines or inside the goalie's area: 1 surely, 0 surely not, -1 too near an edge to say."""
+    gx0, gx1, gy = GOALIE_RECT
+    e = PITCH_TEST_MARGIN
+    ax, ay = abs(x), abs(y)
+    length, width = PITCH_HALF_LENGTH + margin, PITCH_HALF_WIDTH + margin
+    if (ax <= length - e and ay <= width - e) or (gx0 + e <= x <= gx1 - e and ay <= gy - e):
+        return 1
+    if (ax > length + e or ay > width + e) and (x < gx0 - e or x > gx1 + e or ay > gy + e):
+        return 0
+    return -1
+
+
+@kernel
+def _pitch_verdict(mx, my, cx, cy, cw, sw):
+    """:func:`_pitch_ok` for a face whose unit vector is (cx, cy), the cone's edges turned
+    from it by the half width's (cw, sw): 1 or 0 where no point is too near an edge to say,
+    else -1 (the caller then runs :func:`_pitch_ok`)."""
+    d = SCAN_PITCH_DISTANCE
+    centre = _point_verdict(mx + d * cx, my + d * cy, 0.0)
+    left = _point_verdict(mx + d * (cx * cw + cy * sw), my + d * (cy * cw - cx * sw),
+                          SCAN_EDGE_MARGIN)
+    right = _point_verdict(mx + d * (cx * cw - cy * sw), my + d * (cy * cw + cx * sw),
+                           SCAN_EDGE_MARGIN)
+    if centre == 0 or left == 0 or right == 0:
+        return 0
+    if centre == 1 and left == 1 and right == 1:
+        return 1
+    return -1
+
+
 @kernel
 def scan_field(state, next_body, mx, my, view, pitch):
     """Neck_ScanField::calcAngleDefault (neck_scan_field.cpp:166-339): the face whose cone
@@ -401,7 +442,11 @@ def scan_field(state, next_body, mx, my, view, pitch):
     ``AngleDeg`` stepped by 5 deg, as the source does it: it pops its first bin and pushes
     the one after the next, so one bin of the first window is never summed again (:325-328).
     (The player scan needs 22 players and never applies; the wide view's pitch-edge rule,
-    which only the intercept neck option's WIDE views could reach, is left out.)"""
+    which only the intercept neck option's WIDE views could reach, is left out.)
+
+    The pitch test is decided on each face's unit vector turned 5 deg from the last one's
+    where its points lie more than 1e-9 m from every edge, and by :func:`_pitch_ok` itself
+    where they do not: the same answer, with one sincos for the 38 faces."""
     width = SYNCH_CONE[view]
     size = SCAN_WINDOW[view]
     half_range = 0.5 * (width - 7.5)
@@ -414,11 +459,21 @@ def scan_field(state, next_body, mx, my, view, pitch):
         angle = rcsc_normalize_deg(angle + DIR_STEP)
     best = 0.0
     face = next_body
+    cw, sw = SCAN_EDGE_TURN[view]
+    c5, s5 = SCAN_STEP_TURN
+    cx, cy = unit_deg(rcsc_normalize_deg(angle - half_range)) if pitch else (1.0, 0.0)
     for k in range(SCAN_CANDIDATES):
         candidate = rcsc_normalize_deg(angle - half_range)
-        if total > best and (not pitch or _pitch_ok(mx, my, candidate, width)):
-            best = total
-            face = candidate
+        if total > best:
+            ok = True
+            if pitch:
+                verdict = _pitch_verdict(mx, my, cx, cy, cw, sw)
+                ok = verdict == 1 or (verdict < 0 and _pitch_ok(mx, my, candidate, width))
+            if ok:
+                best = total
+                face = candidate
+        if pitch:
+            cx, cy = cx * c5 - cy * s5, cx * s5 + cy * c5  # the next face's
         total -= window[k % size]
         angle = rcsc_normalize_deg(angle + DIR_STEP)
         window[k % size] = dir_count(state, angle)
