@@ -301,7 +301,7 @@ def goalie_catch_along(state, p, ux, uy, speed, length):
     min_cycle = max(1, int(math.floor(abs(-gx * uy + gy * ux) / PLAYER_REAL_SPEED_MAX)))
     reach_step = int(math.ceil(ball_cycles_to_travel(speed, length)))
     noise = SHOOT_GOALIE_SEEN_NOISE * norm(state[k + PX] - state[p + PX],
-                                                 state[k + PY] - state[p + PY])
+                                           state[k + PY] - state[p + PY])
     gvx = state[k + PVX]
     gvy = state[k + PVY]
     gspeed = norm(gvx, gvy)
@@ -844,7 +844,7 @@ def self_passes(state, p, cache, out, n):
             # each test only when the ones before it pass
             if (first <= max_speed_along(state[BVX], state[BVY], accel_max, vx / first, vy / first)
                     and norm(state[BX] + vx - cache[0, 0],
-                                   state[BY] + vy - cache[0, 1]) >= KICK_COLLISION_DISTANCE
+                             state[BY] + vy - cache[0, 1]) >= KICK_COLLISION_DISTANCE
                     and not goalie_controls_next(state, state[BX] + vx, state[BY] + vy, gux, guy)
                     and not self_pass_goalie_first(state, p, tx, ty, cycles)):
                 found += 1
@@ -1064,7 +1064,7 @@ def hold_ball(state, p, command):
                     continue
             score = keep_point_score(state, x, y)
             score += rate * 1000.0 if score >= HOLD_SAFE else norm(x - state[BX],
-                                                                          y - state[BY])
+                                                                   y - state[BY])
             if score > best:
                 best, best_x, best_y = score, x, y
     if best > NOT_FOUND:
@@ -1198,7 +1198,7 @@ def dribble_step(state, p, command):
         iy = state[p + PY] + state[p + PVY] * f
         diff = normalize_deg(direction_deg(tx - ix, ty - iy) - state[p + BODY])
         if abs(diff) < max(TURN_DONE_MIN, math.degrees(math.atan2(0.5, norm(tx - ix,
-                                                                             ty - iy)))):
+                                                                            ty - iy)))):
             return False
         set_command(command, cmd.TURN, turn_moment_for(state, p, diff), 0.0)
         return True

@@ -697,7 +697,7 @@ def shoot_point_face(state, next_body, mx, my, view, view_now):
     face, or NaN when the branch does not apply."""
     a = ATTACKER
     if state[AV_SELF_MIN] > 1.0 or norm(PITCH_HALF_LENGTH - state[a + PX],
-                                              state[a + PY]) > SHOOT_CONSIDER_DISTANCE:
+                                        state[a + PY]) > SHOOT_CONSIDER_DISTANCE:
         return math.nan
     if state[AV_SINCE_SEE] + 1.0 < SYNCH_INTERVAL[view]:
         return math.nan

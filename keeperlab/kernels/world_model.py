@@ -313,7 +313,7 @@ def attacker_view_width(state):
         if abs(normalize_deg(direction_deg(dx, dy) - state[a + BODY])) > WIDE_BEHIND_ANGLE:
             return WIDE
         keeper_near = norm(state[KEEPER + PX] - state[AWM_BX],
-                                 state[KEEPER + PY] - state[AWM_BY]) < 5.0
+                           state[KEEPER + PY] - state[AWM_BY]) < 5.0
         if not keeper_near:
             return NORMAL
     return NARROW
