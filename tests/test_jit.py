@@ -1,21 +1,30 @@
 """The kernels' dispatcher: one overload per argument type, a constant included."""
 
 import numba
+from numba.core.caching import NullCache
 
 from keeperlab.kernels.jit import kernel
 
 
-@kernel
+def _uncached(function):
+    """:func:`kernel` without its disk cache: an overload loaded from a warm cache would
+    compile nothing below it, and the test would count no overloads at all."""
+    dispatcher = kernel(function)
+    dispatcher._cache = NullCache()
+    return dispatcher
+
+
+@_uncached
 def _scaled(x, k):
     return x * k
 
 
-@kernel
+@_uncached
 def _with_a_constant(x, k, flag):
     return _scaled(x, 2) + _scaled(x, k) + (1.0 if flag else 0.0)
 
 
-@kernel
+@_uncached
 def _flagged(x):
     return _with_a_constant(x, 3, True) + _with_a_constant(x, 3, False)
 
