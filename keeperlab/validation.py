@@ -342,16 +342,18 @@ def _countdown(trace, prefix, command, cycles):
     keys = _trial_keys(trace)
     sent = (trace[f"{prefix}_command"] == command).to_numpy()
     starts = (trace[keys] != trace[keys].shift()).any(axis=1).to_numpy()
-    t = trace.t.to_numpy()
-    left = np.zeros(len(trace))
-    last = -np.inf
-    for i in range(len(trace)):
-        if starts[i]:
-            last = -np.inf
-        left[i] = max(0.0, cycles - (t[i] - last))
-        if sent[i] and left[i] == 0.0:
-            last = t[i]
-    return left
+    t = trace.t.to_numpy(float)
+    left = [0.0] * len(trace)
+    last = -math.inf
+    # Python lists: indexing numpy arrays element by element cost seconds per trace
+    rows = zip(starts.tolist(), t.tolist(), sent.tolist(), strict=True)
+    for i, (start, now, sends) in enumerate(rows):
+        if start:
+            last = -math.inf
+        left[i] = max(0.0, cycles - (now - last))
+        if sends and left[i] == 0.0:
+            last = now
+    return np.array(left, dtype=float)
 
 
 def trace_states(trace):

@@ -1,23 +1,90 @@
-"""A smoke run of every notebook through papermill, with the registry's smoke parameters,
-into a temporary folder; and the registry's parameter checks."""
+"""Every notebook, smoke-sized, run once as ``keeperlab reproduce`` runs it: through papermill
+with the registry's smoke parameters into a temporary folder. The executed notebooks it saves
+are what a person reads: each figure cell must display a PNG (an animation cell a GIF), no
+cell may write to stderr, and the report's images must resolve from the executed notebook's
+folder. Two of them (study1, report) are then run again as a person runs them in JupyterLab:
+an ipykernel kernel started in ``notebooks/`` with ipykernel's own matplotlib backend (the
+inline one: MPLBACKEND, which tox sets to Agg, is removed from its environment), the cells in
+order, after editing the parameters cell to the same values; they must show the same kinds of
+output, the report's images must resolve from ``notebooks/``, and the README's strip command
+must make such a run notebook clean again. Then the registry's parameter checks, and the
+notebooks as saved in notebooks/: no outputs."""
 
 import json
+import os
+import re
+import shlex
+import subprocess
+import sys
 
+import nbformat
 import pandas as pd
 import pytest
+from nbclient import NotebookClient
 
 from keeperlab import registry
+
+NOTEBOOKS = registry.NOTEBOOKS
+README = registry.REPOSITORY / "README.md"
+IMAGE = re.compile(r"!\[[^\]]*\]\(([^)\s]+)\)")
+LAB = ("study1", "report")  # run again as a person runs them; study1 reads the smoke run's data
 
 
 @pytest.fixture(scope="module")
 def smoke_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("reproduce")
     written = registry.run(smoke=True, output_dir=out)
-    return out, written
+    executed = {a.id: nbformat.read(out / "paper" / "notebooks" / a.notebook, as_version=4)
+                for a in registry.ARTEFACTS}
+    return out, written, executed
+
+
+def with_parameters(notebook, parameters):
+    """``notebook`` with its parameters cell's values replaced, as a person would edit them."""
+    edited = nbformat.from_dict(notebook)
+    cell = next(c for c in edited.cells if "parameters" in c.metadata.get("tags", []))
+    cell.source = "\n".join(f"{name} = {value!r}" for name, value in parameters.items())
+    return edited
+
+
+@pytest.fixture(scope="module")
+def lab_run(smoke_run):
+    out, _, _ = smoke_run
+    environment = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
+    executed = {}
+    for artefact_id in LAB:
+        artefact = registry.BY_ID[artefact_id]
+        source = nbformat.read(NOTEBOOKS / artefact.notebook, as_version=4)
+        declared = registry.notebook_parameters(artefact)
+        parameters = {**artefact.smoke, "output_dir": str(out)}
+        if "reference_dir" in declared:  # an installed keeperlab cannot find the checkout
+            parameters["reference_dir"] = str(registry.REFERENCE)
+        notebook = with_parameters(source, parameters)
+        NotebookClient(notebook, kernel_name="python3", timeout=900,
+                       resources={"metadata": {"path": str(NOTEBOOKS)}}).execute(env=environment)
+        executed[artefact_id] = notebook
+    return out, executed
+
+
+def outputs(cell):
+    return cell.get("outputs", [])
+
+
+def every_run(smoke_run, lab_run):
+    """(label, artefact, executed notebook) of both runs."""
+    for artefact in registry.ARTEFACTS:
+        yield "papermill", artefact, smoke_run[2][artefact.id]
+    for artefact_id, notebook in lab_run[1].items():
+        yield "lab", registry.BY_ID[artefact_id], notebook
+
+
+def shown_markdown(notebook):
+    return [o["data"]["text/markdown"] for c in notebook.cells for o in outputs(c)
+            if "text/markdown" in o.get("data", {})]
 
 
 def test_every_output_exists(smoke_run):
-    out, written = smoke_run
+    out, written, _ = smoke_run
     for artefact in registry.ARTEFACTS:
         for path in artefact.outputs:
             assert (out / path).exists(), path
@@ -27,7 +94,7 @@ def test_every_output_exists(smoke_run):
 
 
 def test_outputs_hold_sane_numbers(smoke_run):
-    out, _ = smoke_run
+    out, _, _ = smoke_run
     study = pd.read_csv(out / "data" / "study.csv")
     assert set(study.strategy) == {"agent2d", "random", "sarsa", "move", "intercept"}
     assert study.success_rate.between(0, 1).all()
@@ -41,6 +108,80 @@ def test_outputs_hold_sane_numbers(smoke_run):
     assert 0.0 <= test["p-value"].iloc[0] <= 1.0
     report = (out / "paper" / "README.md").read_text()
     assert "Reproduction report" in report and "verdict" in report
+
+
+def test_figure_cells_display_images(smoke_run, lab_run):
+    for run, artefact, notebook in every_run(smoke_run, lab_run):
+        for tag, kind in (("figure", "png"), ("animation", "gif")):
+            tagged = [c for c in notebook.cells if tag in c.metadata.get("tags", [])]
+            if any(o.endswith(f".{kind}") for o in artefact.outputs):
+                assert tagged, f"{run} {artefact.notebook} makes {kind} files but shows none"
+            for cell in tagged:
+                shown = sum(f"image/{kind}" in o.get("data", {}) for o in outputs(cell))
+                assert shown, (f"{run} {artefact.notebook}: a {tag} cell showed no "
+                               f"image/{kind}:\n{cell.source}")
+
+
+def test_no_cell_writes_to_stderr_or_shows_a_bare_figure(smoke_run, lab_run):
+    for run, artefact, notebook in every_run(smoke_run, lab_run):
+        for cell in notebook.cells:
+            for output in outputs(cell):
+                assert output.get("name") != "stderr", f"{run} {artefact.notebook}: {output['text']}"
+                data = output.get("data", {})
+                if str(data.get("text/plain", "")).startswith("<Figure size"):
+                    assert "image/png" in data, f"{run} {artefact.notebook}: a figure shown as text"
+
+
+def test_report_images_resolve_from_the_notebook(smoke_run, lab_run):
+    out, _, executed = smoke_run
+    runs = [(executed[i], out / "paper" / "notebooks") for i in ("report", "validation")]
+    runs.append((lab_run[1]["report"], NOTEBOOKS))  # notebook_dir left at its default: here
+    for notebook, folder in runs:
+        images = IMAGE.findall(shown_markdown(notebook)[-1])
+        assert images
+        for target in images:
+            path = (folder / target).resolve()
+            assert path.is_file() and path.is_relative_to(out), target
+
+
+def test_tables_show_without_row_index(smoke_run):
+    test = next(s for s in shown_markdown(smoke_run[2]["study1"]) if "p-value" in s)
+    assert test.splitlines()[0].startswith("| agent2d | random |")
+    assert "method:" in test.splitlines()[-1]
+
+
+def strip_command():
+    """The README's command that strips the notebooks, as arguments."""
+    lines = [line for line in README.read_text().splitlines() if line.startswith("nbstripout ")]
+    assert len(lines) == 1, "the README names one nbstripout command"
+    return shlex.split(lines[0].split("#")[0])
+
+
+@pytest.mark.parametrize("path", sorted(NOTEBOOKS.glob("*.ipynb")), ids=lambda p: p.name)
+def test_committed_notebooks_carry_no_outputs(path):
+    notebook = nbformat.read(path, as_version=4)
+    fix = f"run `{shlex.join(strip_command())}`"
+    for cell in notebook.cells:
+        if cell.cell_type == "code":
+            assert cell.outputs == [] and cell.execution_count is None, f"{path.name}: {fix}"
+        assert set(cell.metadata) <= {"tags"}, f"{path.name}: {fix}"
+    assert set(notebook.metadata) == {"kernelspec"}, f"{path.name}: {fix}"
+
+
+def test_the_strip_command_makes_a_run_notebook_clean(lab_run, tmp_path):
+    _, executed = lab_run
+    artefact = registry.BY_ID["study1"]
+    source = nbformat.read(NOTEBOOKS / artefact.notebook, as_version=4)
+    parameters = next(c for c in source.cells if "parameters" in c.metadata.get("tags", []))
+    run = nbformat.from_dict(executed[artefact.id])  # outputs, counts, timings, language_info
+    next(c for c in run.cells if c.id == parameters.id).source = parameters.source
+    assert run != source
+    saved = tmp_path / artefact.notebook
+    nbformat.write(run, saved)
+    command = strip_command()
+    files = [str(saved) if arg.startswith("notebooks/") else arg for arg in command[1:]]
+    subprocess.run([sys.executable, "-m", "nbstripout", *files], check=True, timeout=120)
+    assert saved.read_bytes() == (NOTEBOOKS / artefact.notebook).read_bytes()
 
 
 def test_misspelt_parameter_is_an_error():
