@@ -39,9 +39,9 @@ import pandas as pd
 from scipy import stats
 
 from .checks import check_int
+from .convergence import Convergence
 from .experiments import SARSA
 from .paper import PUBLISHED_EXPERIMENTS, PUBLISHED_SUMMARIES, claim_verdict, real_verdict, summary_verdict
-from .sarsa import Convergence
 from .stats import wilcoxon_greater
 from .store import write_text, write_with_provenance
 from .sweep import (

@@ -7,11 +7,14 @@ import sys
 import time
 
 from .checks import check_int
+from .convergence import Convergence
 from .registry import ARTEFACTS, REPOSITORY
 from .registry import run as run_registry
-from .sarsa import Convergence, SarsaKeeper, evaluate, train
-from .simulator import KEEPERS, simulate, warm_up
 
+# The kernels load only in the commands that run them, so that the parser, --help and its
+# errors answer at once; the keepers' names are therefore written here
+# (tests/test_cli.py checks them against keeperlab.simulator.KEEPERS).
+KEEPER_NAMES = ("agent2d", "intercept", "move", "noop", "random")
 SARSA = "sarsa"
 
 
@@ -49,7 +52,7 @@ def build_parser():
         description="Play N consecutive 1v1 HFO trials and report the outcomes.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    sim.add_argument("--keeper", choices=sorted(KEEPERS) + [SARSA], default="random",
+    sim.add_argument("--keeper", choices=[*KEEPER_NAMES, SARSA], default="random",
                      help="the keeper strategy")
     sim.add_argument("--weights", help="weights file of a trained keeper (--keeper sarsa)")
     sim.add_argument("--episodes", type=_positive_int, default=50, help="trials to play")
@@ -94,7 +97,7 @@ def build_parser():
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     sw.add_argument("--strategies", nargs="+", default=["agent2d", "random"],
-                    choices=sorted(KEEPERS) + [SARSA], help="strategies to run")
+                    choices=[*KEEPER_NAMES, SARSA], help="strategies to run")
     sw.add_argument("--experiments", type=_positive_int, default=30,
                     help="seed indices 0..N-1 per strategy and setting")
     sw.add_argument("--episodes", type=_positive_int, default=50, help="trials per experiment")
@@ -217,6 +220,8 @@ def _output_file(command, option, path):
 
 
 def _load_keeper(path):
+    from .sarsa import SarsaKeeper
+
     try:
         return SarsaKeeper.load(path)
     except ValueError as error:
@@ -224,6 +229,9 @@ def _load_keeper(path):
 
 
 def _simulate(args):
+    from .sarsa import evaluate
+    from .simulator import simulate, warm_up
+
     if args.keeper == SARSA:
         if not args.weights:
             raise SystemExit("keeperlab simulate: error: argument --weights is required "
@@ -251,6 +259,8 @@ def _simulate(args):
 
 
 def _train(args):
+    from .sarsa import train
+
     window = Convergence().window
     if args.max_episodes < window:
         raise SystemExit(f"keeperlab train: error: argument --max-episodes: must be at least "

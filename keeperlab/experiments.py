@@ -19,8 +19,9 @@ import numpy as np
 import pandas as pd
 
 from .checks import check_int
+from .convergence import Convergence
 from .rules import TrialRules
-from .sarsa import Convergence, SarsaParams, evaluate, train
+from .sarsa import SarsaParams, evaluate, train
 from .simulator import KEEPERS, simulate
 from .store import write_with_provenance
 

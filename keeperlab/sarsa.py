@@ -10,7 +10,6 @@ same seed.
 """
 
 import json
-import math
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -19,6 +18,7 @@ import numpy as np
 
 from . import __version__
 from .checks import check_int, check_unit_interval
+from .convergence import Convergence
 from .kernels import sarsa as ks
 from .kernels.referee import OUTCOME_NAMES
 from .rules import TrialRules
@@ -105,50 +105,6 @@ class SarsaParams:
         learner[ks.REWARD] = REWARDS[self.reward]
         learner[ks.CYCLE_COST] = self.cycle_cost
         return learner
-
-
-@dataclass(frozen=True)
-class Convergence:
-    """The paper's stopping criterion made precise: the curve is the success rate of each
-    window of ``window`` episodes; training stops once the cumulative mean of the curve moved
-    by less than ``tolerance`` at each of the last ``patience`` windows, after at least
-    ``min_episodes``, or after ``max_episodes`` (then ``converged`` is False)."""
-
-    window: int = 10
-    tolerance: float = 0.002
-    patience: int = 20
-    min_episodes: int = 200
-    max_episodes: int = 5000
-
-    def __post_init__(self):
-        for name in ("window", "patience", "min_episodes", "max_episodes"):
-            check_int(name, getattr(self, name), 1)
-        if self.max_episodes < self.window:
-            raise ValueError(
-                f"max_episodes must be at least window ({self.window}), got {self.max_episodes}"
-            )
-        if not isinstance(self.tolerance, (int, float)) or not (
-            math.isfinite(self.tolerance) and self.tolerance > 0
-        ):
-            raise ValueError(f"tolerance must be a positive number, got {self.tolerance!r}")
-
-
-def convergence_point(successes, convergence=Convergence()):
-    """The number of episodes after which :class:`Convergence` stops a training whose
-    episodes ended in ``successes`` (booleans, in order), or None if it does not within
-    them. The same rule as the training kernel (``kernels.sarsa.sarsa_train``), for
-    trainings played elsewhere (keeperlab's learner on the real HFO server)."""
-    c = convergence
-    successes = np.asarray(successes, dtype=bool)
-    cumulative, calm = 0.0, 0
-    for k in range(successes.size // c.window):
-        rate = successes[k * c.window:(k + 1) * c.window].sum() / c.window
-        previous = cumulative
-        cumulative = (cumulative * k + rate) / (k + 1)
-        calm = calm + 1 if k > 0 and abs(cumulative - previous) < c.tolerance else 0
-        if calm >= c.patience and (k + 1) * c.window >= c.min_episodes:
-            return (k + 1) * c.window
-    return None
 
 
 @dataclass(eq=False)

@@ -24,6 +24,7 @@ import numpy as np
 import pandas as pd
 
 from . import __version__
+from .convergence import Convergence
 from .experiments import (
     SARSA,
     StudySettings,
@@ -33,7 +34,7 @@ from .experiments import (
 )
 from .kernels.jit import source_fingerprint
 from .rules import TrialRules
-from .sarsa import Convergence, SarsaKeeper, SarsaParams, evaluate, train
+from .sarsa import SarsaKeeper, SarsaParams, evaluate, train
 from .simulator import KEEPERS, simulate
 from .store import write_text
 from .tilecoding import TileCoder, paper_offsets

@@ -118,3 +118,18 @@ def test_ablation_smoke_resumes_and_names_the_real_server_points(tmp_path):
     assert again.returncode == 0, again.stderr
     points = json.loads(again.stdout)
     assert len(points) == 3 and points[0] == ["baseline: the report's reading", {}]
+
+
+def test_the_parser_names_every_keeper_the_simulator_plays():
+    from keeperlab.cli import KEEPER_NAMES
+    from keeperlab.simulator import KEEPERS
+
+    assert sorted(KEEPER_NAMES) == sorted(KEEPERS)
+
+
+def test_the_parser_answers_without_loading_the_kernels():
+    code = ("import sys; from keeperlab.cli import build_parser; build_parser(); "
+            "print(sorted(m for m in sys.modules if m.startswith(('numba', 'keeperlab.kernels'))))")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120, check=True)
+    assert run.stdout.strip() == "[]"

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from keeperlab.convergence import Convergence, convergence_point
 from keeperlab.envs import hfo_defense_features
 from keeperlab.kernels import observation as ko
 from keeperlab.kernels import sarsa as ks
@@ -15,15 +16,7 @@ from keeperlab.kernels import state as S
 from keeperlab.outcomes import Outcome
 from keeperlab.reference import agent, logs, series
 from keeperlab.reference.launcher import hfo_launcher, launcher_command, run_block
-from keeperlab.sarsa import (
-    Convergence,
-    OnlineSarsa,
-    SarsaKeeper,
-    SarsaParams,
-    convergence_point,
-    evaluate,
-    train,
-)
+from keeperlab.sarsa import OnlineSarsa, SarsaKeeper, SarsaParams, evaluate, train
 from keeperlab.simulator import KeeperAction, Trial
 
 DATA = Path(__file__).parent / "data"

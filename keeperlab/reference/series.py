@@ -8,7 +8,7 @@ stalled in keeps the trials it logged while the series adds a seed to make up fo
 
 :func:`train_sarsa` is keeperlab's Sarsa(lambda) keeper learning on the server, block after
 block from a checkpoint, until the simulator's own convergence rule
-(:class:`keeperlab.sarsa.Convergence`) is met on the trials the learner saw; evaluation is an
+(:class:`keeperlab.convergence.Convergence`) is met on the trials the learner saw; evaluation is an
 ordinary series of the ``sarsa`` keeper, greedy, learning off.
 
 :func:`collect` reduces the run folders to the committed reference data (see
@@ -128,7 +128,7 @@ def train_sarsa(hfo_home, folder, seed, convergence=None, trials=100, stall_s=30
     ``convergence`` holds on the trials the learner saw, or its ``max_episodes``. The keeper
     is ``folder/keeper.npz``, learning with ``params`` (SarsaParams; default the paper's).
     Returns (episodes, converged)."""
-    from ..sarsa import Convergence, convergence_point
+    from ..convergence import Convergence, convergence_point
 
     convergence = convergence or Convergence()
     folder = Path(folder)
