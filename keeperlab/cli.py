@@ -229,20 +229,21 @@ def _load_keeper(path):
 
 
 def _simulate(args):
-    from .sarsa import evaluate
-    from .simulator import simulate, warm_up
-
     if args.keeper == SARSA:
         if not args.weights:
             raise SystemExit("keeperlab simulate: error: argument --weights is required "
                              "with --keeper sarsa")
         keeper = _load_keeper(args.weights)
+        from .sarsa import evaluate
+
         evaluate(keeper, 1, 0)
         summary = evaluate(keeper, args.episodes, args.seed).summary()
     else:
         if args.weights:
             raise SystemExit("keeperlab simulate: error: argument --weights only goes with "
                              "--keeper sarsa")
+        from .simulator import simulate, warm_up
+
         warm_up()
         summary = simulate(args.keeper, args.episodes, args.seed).summary()
     if args.json:
@@ -259,13 +260,13 @@ def _simulate(args):
 
 
 def _train(args):
-    from .sarsa import train
-
     window = Convergence().window
     if args.max_episodes < window:
         raise SystemExit(f"keeperlab train: error: argument --max-episodes: must be at least "
                          f"{window}, got {args.max_episodes}")
     _output_file("train", "--out", args.out)
+    from .sarsa import train
+
     convergence = Convergence(max_episodes=args.max_episodes,
                               min_episodes=min(Convergence().min_episodes, args.max_episodes))
     keeper, training = train(seed=args.seed, convergence=convergence)
@@ -378,10 +379,10 @@ def _ablation(args):
 
 
 def _render(args):
+    _output_file("render", "--out", args.out)
     from .episodes import episode_gif
     from .simulator import KeeperAction, record_trial
 
-    _output_file("render", "--out", args.out)
     states, outcome = record_trial(KeeperAction[args.keeper.upper()], seed=args.seed)
     path = episode_gif(states, outcome.name, args.out, every=args.every,
                        title=f"{args.keeper} keeper, seed {args.seed}")
