@@ -347,13 +347,11 @@ def clear_seen_directions(state, face, width):
     left_dir = rcsc_normalize_deg(face - 0.5 * width)
     left_limit = rcsc_normalize_deg(left_dir + buf)
     right_limit = rcsc_normalize_deg(rcsc_normalize_deg(face + 0.5 * width) - buf)
-    idx = int((left_dir - 0.5 + 180.0) / DIR_STEP)
-    angle = rcsc_normalize_deg(-180.0 + DIR_STEP * idx)
+    angle = rcsc_normalize_deg(-180.0 + DIR_STEP * dir_index(left_dir))
     while rcsc_is_left_of(angle, left_limit):
         angle = rcsc_normalize_deg(angle + DIR_STEP)
     while rcsc_is_left_of(angle, right_limit):
-        idx = int((angle - 0.5 + 180.0) / DIR_STEP)
-        state[DIR_COUNT + min(max(idx, 0), N_DIR_BINS - 1)] = 0.0
+        state[DIR_COUNT + dir_index(angle)] = 0.0
         angle = rcsc_normalize_deg(angle + DIR_STEP)
 
 
