@@ -22,7 +22,9 @@ from .checks import check_int
 from .convergence import Convergence
 from .rules import TrialRules
 from .sarsa import SarsaParams, evaluate, train
+from .sarsa import warm_up as warm_up_sarsa
 from .simulator import KEEPERS, simulate
+from .simulator import warm_up as warm_up_trials
 from .store import write_with_provenance
 
 SARSA = "sarsa"
@@ -109,6 +111,13 @@ class StudyResult:
     trainings: pd.DataFrame
     decisions: pd.DataFrame
     training_seconds: float = 0.0
+    trained: tuple = ()  # (SarsaKeeper, Training) pairs, in training order
+
+    @property
+    def keepers(self):
+        """The trained Sarsa keepers, in training order (experiment i plays keeper
+        i mod their number)."""
+        return tuple(keeper for keeper, _ in self.trained)
 
     def successes(self, strategy):
         """Successes per experiment of one strategy, in experiment order."""
@@ -167,22 +176,75 @@ def _experiment_job(args):
 def _map(executor, function, jobs):
     if executor is None:
         return [function(job) for job in jobs]
-    if not isinstance(executor, Executor):
-        raise ValueError(f"executor must be a concurrent.futures.Executor or None, "
-                         f"got {type(executor).__name__}")
     return list(executor.map(function, jobs))
 
 
-def run_study(settings, executor=None):
+def _check_reuse(settings, reuse):
+    """``reuse`` must be a study that differs from ``settings`` in nothing but the number of
+    experiments and trainings: then its keeper j and its experiment i (where both studies
+    give it the same keeper) are what ``settings`` would compute."""
+    if not isinstance(reuse, StudyResult):
+        raise ValueError(f"reuse must be a StudyResult or None, got {type(reuse).__name__}")
+    if replace(reuse.settings, experiments=settings.experiments,
+               trainings=settings.trainings) != settings:
+        raise ValueError("reuse must be the result of a study with the same strategies, "
+                         "episodes, master_seed, sarsa, convergence and rules (only "
+                         "experiments and trainings may differ)")
+
+
+def _can_reuse(settings, reuse, experiment):
+    """Whether ``reuse`` ran ``experiment`` with the keeper ``settings`` gives it."""
+    if reuse is None or experiment >= reuse.settings.experiments:
+        return False
+    n, n_reused = settings.n_trainings, reuse.settings.n_trainings
+    return n == 0 or experiment % n == experiment % n_reused
+
+
+def _reused_experiment(reuse, experiment):
+    """Experiment ``experiment`` of a finished study as :func:`run_experiment` returns it."""
+    table = reuse.table
+    rows = table[table.experiment == experiment].to_dict("records")
+    decisions = reuse.decisions[reuse.decisions.experiment == experiment].sort_values("path")
+    return rows, (decisions["count"].to_numpy() if len(decisions) else None)
+
+
+def _compile_first(settings, training, evaluating):
+    """Load (or compile) the kernels a study calls, in this process, before its jobs go to an
+    executor: worker processes forked from here inherit them, and workers that load from the
+    same numba cache find them there, rather than each compiling the same kernels at once."""
+    if evaluating and any(s != SARSA for s in settings.strategies):
+        warm_up_trials()
+    if SARSA in settings.strategies:
+        warm_up_sarsa(training=training, evaluating=evaluating)
+
+
+def run_study(settings, executor=None, reuse=None):
     """Train the Sarsa keepers (if any), then run every experiment; the result does not
-    depend on the executor or its number of workers."""
+    depend on the executor or its number of workers.
+
+    ``reuse``: the result of a study with the same settings but for the number of
+    experiments and trainings (the study that :func:`high_power` enlarges, say). Its trained
+    keepers, and the experiments in which both studies play the same keeper, are taken from
+    it instead of being computed again; the result is the same as without it."""
     if not isinstance(settings, StudySettings):
         raise ValueError(f"settings must be a StudySettings, got {type(settings).__name__}")
-    trained = _map(executor, _train_job, [(settings, j) for j in range(settings.n_trainings)])
+    if executor is not None and not isinstance(executor, Executor):
+        raise ValueError(f"executor must be a concurrent.futures.Executor or None, "
+                         f"got {type(executor).__name__}")
+    if reuse is not None:
+        _check_reuse(settings, reuse)
+    known = list(reuse.trained[:settings.n_trainings]) if reuse is not None else []
+    todo = range(len(known), settings.n_trainings)
+    run = [i for i in range(settings.experiments) if not _can_reuse(settings, reuse, i)]
+    if executor is not None and (todo or run):
+        _compile_first(settings, training=bool(todo), evaluating=bool(run))
+    trained = known + _map(executor, _train_job, [(settings, j) for j in todo])
     keepers = [keeper for keeper, _ in trained]
-    jobs = [(settings, i, keepers[i % len(keepers)] if keepers else None)
-            for i in range(settings.experiments)]
-    outcomes = _map(executor, _experiment_job, jobs)
+    computed = dict(zip(run, _map(executor, _experiment_job,
+                                  [(settings, i, keepers[i % len(keepers)] if keepers else None)
+                                   for i in run]), strict=True))
+    outcomes = [computed[i] if i in computed else _reused_experiment(reuse, i)
+                for i in range(settings.experiments)]
     table = pd.DataFrame([row for rows, _ in outcomes for row in rows])
     decision_rows = [{"experiment": i, "path": p, "count": int(c)}
                      for i, (_, d) in enumerate(outcomes) if d is not None
@@ -198,7 +260,7 @@ def run_study(settings, executor=None):
         columns=["training", "episodes", "converged", "final_success_rate"])
     decisions = pd.DataFrame(decision_rows, columns=["experiment", "path", "count"])
     return StudyResult(settings, table, curves, trainings, decisions,
-                       sum(t.seconds for _, t in trained))
+                       sum(t.seconds for _, t in trained[len(known):]), tuple(trained))
 
 
 def high_power(settings, experiments):
@@ -228,7 +290,7 @@ def run_and_store(settings, high_power_experiments, data_dir, executor=None):
                               seeds=seeds, training_seconds=round(result.training_seconds, 3))
     big = high_power(settings, high_power_experiments)
     start = time.perf_counter()
-    high = run_study(big, executor)
+    high = run_study(big, executor, reuse=result)
     write_with_provenance(data_dir / DATA_FILES["high_power"], high.table, big.to_dict(),
                           time.perf_counter() - start, seeds=seeds)
     return result, high

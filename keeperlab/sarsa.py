@@ -234,6 +234,15 @@ def evaluate(keeper, episodes=50, seed=0, rules=TrialRules(), learn=False, epsil
     return Simulation("sarsa", outcomes, cycles, seconds, np.zeros(0, dtype=np.int64), actions)
 
 
+def warm_up(training=True, evaluating=True):
+    """Load (or compile) the training kernel and/or the evaluation kernel, with a one-episode
+    call of each, so that timings and worker processes find them ready."""
+    if training:
+        train(convergence=Convergence(window=1, patience=1, min_episodes=1, max_episodes=1))
+    if evaluating:
+        evaluate(SarsaKeeper(), 1)
+
+
 class OnlineSarsa:
     """A Sarsa keeper deciding and learning one decision at a time from observations that
     come from outside the simulator (keeperlab's learner on the real HFO server).

@@ -1,6 +1,7 @@
 """The studies: common random numbers, independent experiments, any executor."""
 
 from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -62,6 +63,34 @@ def test_table_shape_and_success_definition():
 def test_high_power_cycles_the_trained_keepers():
     big = high_power(SMALL, 7)
     assert big.experiments == 7 and big.n_trainings == 3
+
+
+@pytest.mark.parametrize("trainings", [None, 2])
+def test_a_study_reused_gives_what_computing_it_again_gives(trainings):
+    """The high-power rerun takes the study's keepers and shared experiments: same tables."""
+    study = run_study(replace(SMALL, trainings=trainings))
+    big = high_power(SMALL, 7)
+    fresh = run_study(big)
+    reused = run_study(big, reuse=study)
+    for name in ("table", "curves", "trainings", "decisions"):
+        assert getattr(reused, name).equals(getattr(fresh, name)), name
+    assert reused.table.to_csv() == fresh.table.to_csv()
+    n = len(study.keepers)
+    assert all(a is b for a, b in zip(reused.keepers[:n], study.keepers, strict=True))
+    assert all(np.array_equal(a.weights, b.weights)
+               for a, b in zip(reused.keepers, fresh.keepers, strict=True))
+    with ProcessPoolExecutor(2) as pool:
+        assert run_study(big, pool, reuse=study).table.equals(fresh.table)
+
+
+def test_reuse_needs_the_same_study():
+    study = run_study(replace(SMALL, strategies=("random",)))
+    with pytest.raises(ValueError, match="reuse"):
+        run_study(replace(SMALL, strategies=("random",), episodes=6), reuse=study)
+    with pytest.raises(ValueError, match="reuse"):
+        run_study(SMALL, reuse=study.table)
+    again = run_study(replace(SMALL, strategies=("random",), experiments=5), reuse=study)
+    assert again.table.head(3).equals(study.table)
 
 
 @pytest.mark.parametrize("bad", [dict(strategies=("wall",)), dict(strategies=()),
