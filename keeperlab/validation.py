@@ -194,6 +194,12 @@ def behaviour_table(traces):
     return pd.DataFrame(rows)
 
 
+def _in_trials(rows, chosen, keys):
+    """Whether each row's trial (``keys``) has a row in ``chosen``."""
+    index = pd.MultiIndex.from_frame(rows[keys])
+    return index.isin(pd.MultiIndex.from_frame(chosen[keys].drop_duplicates()))
+
+
 def capture_table(traces, outcomes):
     """Where and how captures happen. ``outcomes`` maps (system, keeper) to a frame of
     (seed,) trial, outcome. Per system and keeper: captures, the median x of the ball at the
@@ -205,28 +211,22 @@ def capture_table(traces, outcomes):
         keys = _trial_keys(trace)
         captured = outcomes[key]
         captured = captured[captured.outcome == "CAPTURED_BY_DEFENSE"][keys]
-        ends = trace.merge(captured, on=keys).groupby(keys, sort=False)
+        ends = trace.merge(captured, on=keys)
+        from_end = ends.groupby(keys, sort=False).cumcount(ascending=False).to_numpy()
+        last = ends[from_end == 0]
+        caught = ends[(from_end >= 1) & (from_end <= 2) & (ends.keeper_command == "catch")]
         shots = kicks(trace)
-        shots = shots[shots.shot]
-        kinds = []
-        xs = []
-        for trial_key, rows_of in ends:
-            last = rows_of.iloc[-1]
-            recent = rows_of.iloc[-3:-1]
-            trial_shots = shots.merge(pd.DataFrame([dict(zip(keys, np.atleast_1d(trial_key),
-                                                             strict=True))]), on=keys)
-            xs.append(last.ball_x)
-            if (recent.keeper_command == "catch").any():
-                kinds.append("caught")
-            elif (trial_shots.t >= last.t - 15).any():
-                kinds.append("after a shot")
-            elif math.hypot(last.attacker_x - last.ball_x, last.attacker_y - last.ball_y) < 2.0:
-                kinds.append("from the attacker")
-            else:
-                kinds.append("loose ball")
+        shots = shots[shots.shot][keys + ["t"]].merge(last[keys + ["t"]], on=keys,
+                                                     suffixes=("", "_end"))
+        after_shot = shots[shots.t >= shots.t_end - 15]
+        near = np.hypot(last.attacker_x - last.ball_x, last.attacker_y - last.ball_y) < 2.0
+        kinds = np.select(
+            [_in_trials(last, caught, keys), _in_trials(last, after_shot, keys), near.to_numpy()],
+            ["caught", "after a shot", "from the attacker"], "loose ball")
+        xs = last.ball_x.to_numpy()
         kinds = pd.Series(kinds, dtype=object)
         row = {"system": key[0], "keeper": key[1], "captures": len(kinds),
-               "ball x (median, m)": float(np.median(xs)) if xs else math.nan}
+               "ball x (median, m)": float(np.median(xs)) if len(xs) else math.nan}
         for kind in ("caught", "after a shot", "from the attacker", "loose ball"):
             row[f"{kind} %"] = 100 * float((kinds == kind).mean()) if len(kinds) else math.nan
         rows.append(row)
@@ -340,26 +340,34 @@ def _countdown(trace, prefix, command, cycles):
     a frozen player's commands (``M_command_done``, player.cpp:1863, 2546-2560) and a catch in
     the ban (player.cpp:1339)."""
     keys = _trial_keys(trace)
-    sent = (trace[f"{prefix}_command"] == command).to_numpy()
     starts = (trace[keys] != trace[keys].shift()).any(axis=1).to_numpy()
+    trial = np.cumsum(starts)
     t = trace.t.to_numpy(float)
-    left = [0.0] * len(trace)
-    last = -math.inf
-    # Python lists: indexing numpy arrays element by element cost seconds per trace
-    rows = zip(starts.tolist(), t.tolist(), sent.tolist(), strict=True)
-    for i, (start, now, sends) in enumerate(rows):
-        if start:
-            last = -math.inf
-        left[i] = max(0.0, cycles - (now - last))
-        if sends and left[i] == 0.0:
-            last = now
-    return np.array(left, dtype=float)
+    # the commands that start a countdown: the first of a trial, then each sent once the
+    # last one has run out (few rows: tackles and catches are rare)
+    effective, last, last_trial = [], -math.inf, -1
+    for i in np.flatnonzero((trace[f"{prefix}_command"] == command).to_numpy()).tolist():
+        if trial[i] != last_trial:
+            last, last_trial = -math.inf, trial[i]
+        if t[i] - last >= cycles:
+            effective.append(i)
+            last = t[i]
+    # at each row, the cycle of the last countdown started before it in its trial
+    since = np.full(len(trace), np.nan)
+    after = np.asarray(effective, dtype=np.int64) + 1
+    after = after[after < len(trace)]
+    since[after] = t[after - 1]
+    since[starts] = -math.inf
+    since = pd.Series(since).ffill().to_numpy()
+    return np.maximum(0.0, cycles - (t - since))
 
 
 def trace_states(trace):
-    """keeperlab's state vectors (:mod:`keeperlab.kernels.state`) of a trace's rows; the
-    tackle freeze and the catch ban are counted from the commands before each row."""
-    states = np.zeros((len(trace), layout.STATE_SIZE))
+    """keeperlab's state vectors (:mod:`keeperlab.kernels.state`) of a trace's rows, as far
+    as a row records them: the ball, player and referee blocks (``RECORDED_FIELDS``); the
+    replay kernels start the rest at zero. The tackle freeze and the catch ban are counted
+    from the commands before each row."""
+    states = np.zeros((len(trace), layout.RECORDED_FIELDS))
     for name, index in (("x", layout.BX), ("y", layout.BY), ("vx", layout.BVX),
                         ("vy", layout.BVY)):
         states[:, index] = trace[f"ball_{name}"].to_numpy(float)
@@ -375,7 +383,8 @@ def trace_states(trace):
 
 def trace_commands(trace, prefix):
     """The body commands of one player in a trace as float64[n, 3] (kernels.commands)."""
-    kinds = trace[f"{prefix}_command"].map(lambda c: COMMAND_CODES.get(c or "", cmd.NONE))
+    # a command missing from the trace, or one the replay does not model, is NONE
+    kinds = trace[f"{prefix}_command"].map(COMMAND_CODES).fillna(cmd.NONE)
     commands = np.zeros((len(trace), 3))
     commands[:, 0] = kinds.to_numpy(float)
     commands[:, 1] = trace[f"{prefix}_arg1"].fillna(0.0).to_numpy(float)

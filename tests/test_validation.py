@@ -38,6 +38,39 @@ def test_without_noise_the_replay_is_exact():
         assert ordinary[f"{name}_residual"].max() < 1e-9
 
 
+def test_the_tackle_freeze_counts_down_within_a_trial_and_does_not_restart():
+    # trial 1: tackles at t 2 (starts 10 cycles), 5 (frozen: refused), 13 (runs out at 12:
+    # starts again); trial 2 starts clear although trial 1's last freeze still ran
+    t = [0, 1, 2, 3, 4, 5, 6, 12, 13, 14, 0, 1]
+    command = ["", "", "tackle", "", "", "tackle", "", "", "tackle", "", "", ""]
+    trace = pd.DataFrame({"trial": [1] * 10 + [2] * 2, "t": t, "keeper_command": command})
+    left = v._countdown(trace, "keeper", "tackle", 10)
+    assert left.tolist() == [0, 0, 0, 9, 8, 7, 6, 0, 0, 9, 0, 0]
+
+
+def test_a_recorded_row_replays_as_the_whole_state_vector_it_stands_for(noisy_trace):
+    from keeperlab.kernels import replay
+    from keeperlab.kernels import state as layout
+
+    rows = noisy_trace.head(300).reset_index(drop=True)
+    states = v.trace_states(rows)
+    assert states.shape == (300, layout.RECORDED_FIELDS)
+    whole = np.zeros((300, layout.STATE_SIZE))
+    whole[:, :layout.RECORDED_FIELDS] = states
+    commands = np.stack([v.trace_commands(rows, "attacker"), v.trace_commands(rows, "keeper")],
+                        axis=1)
+    short = replay.physics_steps(states, commands, np.random.default_rng(0), 0.0)
+    full = replay.physics_steps(whole, commands, np.random.default_rng(0), 0.0)
+    for a, b in zip(short[:2], full[:2], strict=True):
+        assert np.array_equal(a, b[:, :layout.RECORDED_FIELDS])
+    assert np.array_equal(short[2], full[2])
+    for a, b in zip(replay.attacker_commands(states), replay.attacker_commands(whole),
+                    strict=True):
+        assert np.array_equal(a, b)
+    with pytest.raises(ValueError, match="more columns"):
+        replay.attacker_commands(np.zeros((1, layout.STATE_SIZE + 1)))
+
+
 def test_wilson_and_newcombe_intervals_match_the_textbook():
     low, high = v.wilson(5, 10)
     assert (round(low, 4), round(high, 4)) == (0.2366, 0.7634)

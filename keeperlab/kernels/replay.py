@@ -1,7 +1,9 @@
 """Recorded states replayed through the simulator's kernels, many at once (the real server's
 traces in :mod:`keeperlab.validation`): one step of physics with given commands, and the
-commands keeperlab's agents choose in given states. Every row of ``states`` is a state vector
-(:mod:`keeperlab.kernels.state`)."""
+commands keeperlab's agents choose in given states. Every row of ``states`` holds the first
+fields of a state vector (:mod:`keeperlab.kernels.state`), all of them or fewer: a trace's
+rows hold the ball, player and referee blocks (``RECORDED_FIELDS``), and the fields a row
+leaves out are zero in the state it stands for."""
 
 import numpy as np
 
@@ -54,34 +56,52 @@ from .world_model import (
 
 
 @kernel
+def load_row(states, i, state):
+    """``state`` (a whole state vector) set to row ``i`` of ``states``, zero past the row."""
+    state[:] = 0.0
+    state[:states.shape[1]] = states[i]
+
+
+@kernel
+def check_width(states):
+    if states.shape[1] > STATE_SIZE:
+        raise ValueError("states have more columns than a state vector has fields")
+
+
+@kernel
 def physics_steps(states, commands, rng, noise):
     """Each state advanced one cycle by the attacker's (``commands[i, 0]``) and the keeper's
     (``commands[i, 1]``) command: commands applied, objects moved, collisions resolved.
     Returns the next states, the states right after the commands (velocities and
-    accelerations before the move), and whether each step had a collision."""
-    n = states.shape[0]
-    after = np.empty((n, STATE_SIZE))
-    commanded = np.empty((n, STATE_SIZE))
+    accelerations before the move), both with the fields ``states`` has, and whether each
+    step had a collision."""
+    check_width(states)
+    n, m = states.shape
+    after = np.empty((n, m))
+    commanded = np.empty((n, m))
     collided = np.zeros(n, dtype=np.bool_)
+    state = np.empty(STATE_SIZE)
     for i in range(n):
-        state = states[i].copy()
+        load_row(states, i, state)
         apply_command(state, ATTACKER, commands[i, 0], rng, noise)
         apply_command(state, KEEPER, commands[i, 1], rng, noise)
-        commanded[i] = state
+        commanded[i] = state[:m]
         advance(state, rng, noise)
         collided[i] = resolve_collisions(state) > 0
-        after[i] = state
+        after[i] = state[:m]
     return after, commanded, collided
 
 
 @kernel
 def attacker_commands(states):
     """The attacker's command and decision code in each state."""
+    check_width(states)
     n = states.shape[0]
     commands = np.zeros((n, 3))
     decisions = np.zeros(n, dtype=np.int64)
+    state = np.empty(STATE_SIZE)
     for i in range(n):
-        state = states[i].copy()
+        load_row(states, i, state)
         decisions[i] = attacker_command(state, commands[i])
     return commands, decisions
 
@@ -93,11 +113,13 @@ def keeper_commands(states, behaviours, opponent_control):
     decides on the state as its world model holds it, librcsc's kickable-opponent effect
     included: the ball at rest while it believes the attacker can kick it
     (:func:`.world_model.keeper_opponent_control`)."""
+    check_width(states)
     n = states.shape[0]
     commands = np.zeros((n, 3))
     seen = np.empty(STATE_SIZE)
+    state = np.empty(STATE_SIZE)
     for i in range(n):
-        state = states[i].copy()
+        load_row(states, i, state)
         if opponent_control:
             reset_beliefs(state, True)
             keeper_opponent_control(state)
@@ -143,14 +165,16 @@ def play_out(states, rules, policy, repeats, world_rng, policy_rng):
     ``policy`` as in :func:`keeperlab.kernels.trial.run_trials`), both players starting
     from the beliefs of :func:`believe_recorded`. Returns the count of each outcome code per state,
     shape (n, N_OUTCOMES)."""
+    check_width(states)
     n = states.shape[0]
     counts = np.zeros((n, N_OUTCOMES), dtype=np.int64)
     commands = np.zeros((2, 3))
     decisions = np.zeros(N_PATHS, dtype=np.int64)
     scratch = new_scratch()
+    state = np.empty(STATE_SIZE)
     for i in range(n):
         for _ in range(repeats):
-            state = states[i].copy()
+            load_row(states, i, state)
             believe_recorded(state)
             outcome = IN_GAME
             while outcome == IN_GAME:

@@ -49,9 +49,14 @@ PREV_BY = _REF + 4
 HOLDER = _REF + 5  # 0 nobody, 1 attacker, 2 keeper (last player within kickable distance)
 OUTCOME = _REF + 6  # last outcome code (keeperlab.kernels.referee)
 
+# The ball, player and referee blocks: what a recorded game's row holds (the real server's
+# traces, keeperlab.validation.trace_states). The blocks below (intentions, beliefs, views)
+# are the agents' own; a recorded row's state starts them at zero.
+RECORDED_FIELDS = _REF + 7
+
 # attacker intention block (a queued Agent2D intention: IntentionNormalDribble's turns and
 # dashes toward the dribble's target, or IntentionTurnTo after a turn-to-forward kick)
-_INT = _REF + 7
+_INT = RECORDED_FIELDS
 INTENTION = _INT + 0  # 0 none, 1 dribble, 2 turn to a point
 INT_TURNS = _INT + 1  # queued turns
 INT_DASHES = _INT + 2  # queued full-power dashes
