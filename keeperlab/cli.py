@@ -85,6 +85,9 @@ def build_parser():
                      help="run only this artefact's notebook (repeatable)")
     rep.add_argument("--output", default=str(REPOSITORY),
                      help="folder that receives data/ and paper/")
+    rep.add_argument("--jobs", type=_positive_int, default=2,
+                     help="notebooks run at once (each after those it reads from); "
+                          "the outputs are the same for any number")
     rep.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     rep.set_defaults(run=_reproduce)
 
@@ -285,7 +288,7 @@ def _reproduce(args):
     start = time.perf_counter()
     try:
         written = run_registry(only=args.only, smoke=args.smoke, output_dir=args.output,
-                               progress=not args.no_progress)
+                               progress=not args.no_progress, jobs=args.jobs)
     except ValueError as error:
         raise SystemExit(f"keeperlab reproduce: error: {error}") from None
     print(f"wrote {len(written)} files under {args.output} in "

@@ -1,11 +1,15 @@
 """Every table and figure of the paper, mapped to the notebook that makes it, its parameters
-(full and smoke) and its output files. ``run`` executes notebooks with papermill and refuses
-unknown or misspelt parameters (papermill itself only warns)."""
+(full and smoke), its output files and the notebooks whose outputs it reads. ``run``
+executes notebooks with papermill, one or several at a time, each after those it reads from,
+and refuses unknown or misspelt parameters (papermill itself only warns)."""
 
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from tqdm import tqdm
+
+from .checks import check_int
 
 
 def _project_root():
@@ -28,6 +32,7 @@ class Artefact:
     full: dict
     smoke: dict
     outputs: tuple = field(default_factory=tuple)  # relative to the output folder
+    needs: tuple = ()  # ids of the artefacts whose outputs the notebook reads
 
 
 ARTEFACTS = (
@@ -45,17 +50,20 @@ ARTEFACTS = (
              full={}, smoke={},
              outputs=("paper/tables/table4-base-team.md", "paper/tables/table5-random.md",
                       "paper/tables/table6-study1-test.md", "paper/tables/baselines.md",
-                      "paper/figures/fig10-study1-boxplot.png")),
+                      "paper/figures/fig10-study1-boxplot.png"),
+             needs=("experiments",)),
     Artefact("study2", "study2.ipynb", "Study II: Tables VII-VIII, Figs 11-12, power",
              full={}, smoke={},
              outputs=("paper/tables/table7-sarsa.md", "paper/tables/table8-study2-test.md",
                       "paper/figures/fig11-training-curve.png",
-                      "paper/figures/fig12-study2-boxplot.png")),
+                      "paper/figures/fig12-study2-boxplot.png"),
+             needs=("experiments",)),
     Artefact("figures", "figures.ipynb", "explanatory figures 2, 4, 5, 6, 7, 9",
              full={"snapshot_seed": 7}, smoke={"snapshot_seed": 7},
              outputs=tuple(f"paper/figures/{s}.png" for s in (
                  "fig2-trial-snapshot", "fig4-tile-coding", "fig5-state-variables",
-                 "fig6-normalisation", "fig7-paper-tiles", "fig9-goalie-flowchart"))),
+                 "fig6-normalisation", "fig7-paper-tiles", "fig9-goalie-flowchart")),
+             needs=("experiments",)),  # the flowchart's path counts: data/decisions.csv
     Artefact("episodes", "episodes.ipynb", "animated GIFs of a goal and a save",
              full={"first_seed": 0}, smoke={"first_seed": 0},
              outputs=("paper/figures/episode-goal.gif", "paper/figures/episode-save.gif")),
@@ -84,7 +92,7 @@ ARTEFACTS = (
     Artefact("report", "report.ipynb", "the reproduction report paper/README.md",
              full={"reference_dir": "", "notebook_dir": ""},
              smoke={"reference_dir": "", "notebook_dir": ""},
-             outputs=("paper/README.md",)),
+             outputs=("paper/README.md",), needs=("experiments",)),
 )
 BY_ID = {a.id: a for a in ARTEFACTS}
 
@@ -104,24 +112,29 @@ def check_parameters(artefact, parameters):
                          f"takes {sorted(declared)}")
 
 
-def run(only=None, smoke=False, output_dir=REPOSITORY, overrides=None, progress=False):
-    """Execute the notebooks (all, or the ids in ``only``) in registry order into
-    ``output_dir``; executed notebooks go to ``output_dir/paper/notebooks``. ``progress``
-    shows a bar over the notebooks. Returns the output files written."""
+def run(only=None, smoke=False, output_dir=REPOSITORY, overrides=None, progress=False, jobs=1):
+    """Execute the notebooks (all, or the ids in ``only``) into ``output_dir``; executed
+    notebooks go to ``output_dir/paper/notebooks``. ``jobs`` notebooks run at once, each
+    once the chosen notebooks it reads from (``Artefact.needs``) have finished, in registry
+    order otherwise; with 1, one after the other in registry order. The outputs do not depend
+    on ``jobs``. ``progress`` shows a bar over the notebooks. Returns the output files
+    written, in registry order. If a notebook fails, the ones running finish, no other
+    starts, and the first failure is raised."""
     import papermill
 
     ids = list(only) if only else [a.id for a in ARTEFACTS]
     unknown = [i for i in ids if i not in BY_ID]
     if unknown:
         raise ValueError(f"only must name artefacts from {list(BY_ID)}, got {unknown}")
+    jobs = check_int("jobs", jobs, 1)
     missing = [a.notebook for a in ARTEFACTS if a.id in ids and not (NOTEBOOKS / a.notebook).exists()]
     if missing:
         raise ValueError(f"notebooks {missing} not found in {NOTEBOOKS}: run keeperlab reproduce "
                          "from the keeperlab checkout")
     output_dir = Path(output_dir).resolve()
-    written = []
     chosen = [a for a in ARTEFACTS if a.id in ids]
-    for artefact in tqdm(chosen, disable=not progress, unit="notebook", desc="reproduce"):
+    calls = {}
+    for artefact in chosen:
         parameters = dict(artefact.smoke if smoke else artefact.full)
         parameters.update((overrides or {}).get(artefact.id, {}))
         parameters["output_dir"] = str(output_dir)
@@ -135,6 +148,10 @@ def run(only=None, smoke=False, output_dir=REPOSITORY, overrides=None, progress=
             # where the executed notebook is read, for the links in what it displays
             parameters["notebook_dir"] = str(executed.parent)
         check_parameters(artefact, parameters)
+        calls[artefact.id] = (executed, parameters)
+
+    def execute(artefact):
+        executed, parameters = calls[artefact.id]
         executed.parent.mkdir(parents=True, exist_ok=True)
         papermill.execute_notebook(str(NOTEBOOKS / artefact.notebook), str(executed),
                                    parameters=parameters, cwd=str(NOTEBOOKS),
@@ -142,5 +159,37 @@ def run(only=None, smoke=False, output_dir=REPOSITORY, overrides=None, progress=
         missing = [o for o in artefact.outputs if not (output_dir / o).exists()]
         if missing:
             raise RuntimeError(f"notebook {artefact.notebook} did not write {missing}")
-        written += [output_dir / o for o in artefact.outputs]
-    return written
+
+    with tqdm(total=len(chosen), disable=not progress, unit="notebook", desc="reproduce") as bar:
+        for _ in _in_order_of_needs(chosen, execute, jobs):
+            bar.update()
+    return [output_dir / o for a in chosen for o in a.outputs]
+
+
+def _in_order_of_needs(chosen, execute, jobs):
+    """Call ``execute`` on each artefact of ``chosen``, ``jobs`` at a time, each after the
+    artefacts of ``chosen`` it needs; yields each finished artefact."""
+    ids = {a.id for a in chosen}
+    waiting, done, failure = list(chosen), set(), None
+    with ThreadPoolExecutor(jobs) as pool:
+        running = {}
+        while waiting or running:
+            ready = [a for a in waiting if set(a.needs) & ids <= done]
+            while failure is None and ready and len(running) < jobs:
+                artefact = ready.pop(0)
+                waiting.remove(artefact)
+                running[pool.submit(execute, artefact)] = artefact
+            if not running:
+                if failure is None:
+                    raise RuntimeError(f"artefacts {[a.id for a in waiting]} need each other")
+                break
+            finished, _ = wait(running, return_when=FIRST_COMPLETED)
+            for future in finished:
+                artefact = running.pop(future)
+                if future.exception() is not None:
+                    failure = failure or future.exception()
+                    continue
+                done.add(artefact.id)
+                yield artefact
+    if failure is not None:
+        raise failure

@@ -33,7 +33,7 @@ LAB = ("study1", "report")  # run again as a person runs them; study1 reads the 
 @pytest.fixture(scope="module")
 def smoke_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("reproduce")
-    written = registry.run(smoke=True, output_dir=out)
+    written = registry.run(smoke=True, output_dir=out, jobs=2)  # as `keeperlab reproduce` does
     executed = {a.id: nbformat.read(out / "paper" / "notebooks" / a.notebook, as_version=4)
                 for a in registry.ARTEFACTS}
     return out, written, executed
@@ -205,3 +205,78 @@ def test_missing_notebooks_folder_is_an_error(monkeypatch, tmp_path):
     monkeypatch.setattr(registry, "NOTEBOOKS", tmp_path / "nowhere")
     with pytest.raises(ValueError, match="not found"):
         registry.run(only=["report"], output_dir=tmp_path)
+
+
+def test_jobs_must_be_a_positive_count():
+    with pytest.raises(ValueError, match="jobs"):
+        registry.run(only=["report"], jobs=0)
+
+
+def test_each_notebook_needs_the_notebooks_whose_data_it_reads():
+    """A notebook that reads ``data / "x.csv"`` needs the artefact that writes it, and an
+    artefact needs only ones before it (so one job runs them in registry order)."""
+    writer = {o: a.id for a in registry.ARTEFACTS for o in a.outputs if o.startswith("data/")}
+    position = {a.id: i for i, a in enumerate(registry.ARTEFACTS)}
+    for artefact in registry.ARTEFACTS:
+        notebook = nbformat.read(NOTEBOOKS / artefact.notebook, as_version=4)
+        source = "\n".join(c.source for c in notebook.cells if c.cell_type == "code")
+        read = {f"data/{name}" for name in re.findall(r'data / "([^"]+)"', source)}
+        wanted = {writer[f] for f in read if f in writer} - {artefact.id}
+        assert wanted <= set(artefact.needs), artefact.id
+        assert all(position[n] < position[artefact.id] for n in artefact.needs), artefact.id
+
+
+def _schedule(jobs, fail=None, artefacts=registry.ARTEFACTS, log=None):
+    """Run the scheduler on stand-in notebooks that log when they start and end."""
+    import threading
+    import time
+
+    log, lock = ([] if log is None else log), threading.Lock()
+
+    def execute(artefact):
+        with lock:
+            log.append(("start", artefact.id))
+        time.sleep(0.02)
+        if artefact.id == fail:
+            raise RuntimeError(f"{fail} failed")
+        with lock:
+            log.append(("end", artefact.id))
+
+    finished = [a.id for a in registry._in_order_of_needs(list(artefacts), execute, jobs)]
+    return finished, log
+
+
+def test_one_job_runs_the_registry_in_order():
+    finished, log = _schedule(1)
+    order = [a.id for a in registry.ARTEFACTS]
+    assert finished == order
+    assert log == [(kind, i) for i in order for kind in ("start", "end")]
+
+
+def test_several_jobs_start_a_notebook_only_after_those_it_needs():
+    finished, log = _schedule(3)
+    assert sorted(finished) == sorted(a.id for a in registry.ARTEFACTS)
+    at = {entry: k for k, entry in enumerate(log)}
+    for artefact in registry.ARTEFACTS:
+        for need in artefact.needs:
+            assert at[("end", need)] < at[("start", artefact.id)]
+    assert log[1][0] == "start"  # the second notebook started before the first ended
+
+
+def test_a_failed_notebook_is_raised_and_nothing_starts_after_it():
+    log = []
+    with pytest.raises(RuntimeError, match="experiments failed"):
+        _schedule(2, fail="experiments", log=log)
+    started = [i for kind, i in log if kind == "start"]
+    needing = {a.id for a in registry.ARTEFACTS if "experiments" in a.needs}
+    assert "experiments" in started and not needing & set(started)
+    assert len(started) < len(registry.ARTEFACTS)
+
+
+def test_artefacts_that_need_each_other_are_an_error():
+    from dataclasses import replace
+
+    first, second = registry.ARTEFACTS[:2]
+    loop = (replace(first, needs=(second.id,)), replace(second, needs=(first.id,)))
+    with pytest.raises(RuntimeError, match="need each other"):
+        _schedule(2, artefacts=loop)
