@@ -49,6 +49,11 @@ def test_bad_arguments_exit_non_zero_naming_the_argument(args, word):
     assert word in run.stderr
 
 
+def test_reproduce_refuses_no_jobs():
+    run = keeperlab("reproduce", "--jobs", "0")
+    assert run.returncode != 0 and "--jobs" in run.stderr
+
+
 def test_train_then_simulate_sarsa(tmp_path):
     weights = tmp_path / "keeper.npz"
     run = keeperlab("train", "--seed", "1", "--out", str(weights), "--max-episodes", "40",
