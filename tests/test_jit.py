@@ -32,19 +32,5 @@ def _flagged(x):
 def test_a_constant_argument_compiles_no_overload_of_its_own():
     assert _flagged(1.5) == 2 * 7.5 + 1.0
     # numba would type the 2 and the True as literals and compile an overload for each
-    assert _scaled.compiled_calls.signatures == [(numba.float64, numba.int64)]
-    assert _with_a_constant.compiled_calls.signatures == [
-        (numba.float64, numba.int64, numba.boolean)]
-
-
-def test_calls_from_python_and_from_kernels_compile_apart():
-    """A Python call compiles the kernel with numba's Python entry; the calls from other
-    kernels go to its twin without one (and never the reverse, which would crash)."""
-    assert _flagged(1.5) == 16.0
-    assert _flagged.signatures == [(numba.float64,)]
-    assert _scaled.signatures == [] and _with_a_constant.signatures == []
-    assert _flagged.targetoptions.get("no_cpython_wrapper") is None
-    assert _scaled.compiled_calls.targetoptions["no_cpython_wrapper"] is True
-    assert _scaled(2.0, 3) == 6.0  # now a Python entry of its own
     assert _scaled.signatures == [(numba.float64, numba.int64)]
-    assert isinstance(_scaled.compiled_calls._cache, NullCache)
+    assert _with_a_constant.signatures == [(numba.float64, numba.int64, numba.boolean)]

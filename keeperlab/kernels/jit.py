@@ -22,27 +22,14 @@ below it twice, the goalie flag every interception search twice or more (312 ove
 types). :class:`_Kernel` drops the literal before it looks the overload up; no kernel needs
 a constant argument to type (none indexes a tuple or sizes a type with one), and the golden
 fingerprint says the results are the same.
-
-Calls from other kernels, which are all but a few, go to a twin compiled without numba's
-Python entry (its CPython and C-callable wrappers): numba links every kernel's library,
-wrappers included, into each caller's, and optimises and emits the whole again at every level
-of the call chain, and the wrappers (the unboxing of every array argument) were a fifth of an
-empty cache's compile. :func:`kernel` returns numba's ordinary dispatcher, with the entry, for
-calls from Python; numba sees it in compiled code as its twin (:attr:`_Kernel.compiled_calls`,
-through ``_numba_type_``). A kernel called only from Python (an entry point such as
-``run_trials``) is compiled only with the entry, one called only from kernels only without.
-The two are cached apart: the twins where the folder's layout says, the Python entries in
-its subfolder :data:`PYTHON_CALLS`, since numba's cache index does not tell the two apart.
 """
 
-import functools
 import hashlib
 import os
 from pathlib import Path
 
 import numba
 from numba.core import caching, types
-from numba.core.caching import NullCache
 from numba.core.registry import CPUDispatcher
 
 _PACKAGE = Path(__file__).resolve().parent.parent
@@ -68,27 +55,17 @@ def cache_dir():
 CACHE_DIR = cache_dir()
 
 
-PYTHON_CALLS = "python-calls"  # the subfolder of CACHE_DIR the Python entries cache in
-
-
 class _KernelLocator(caching._SourceFileBackedLocatorMixin, caching._CacheLocator):
     """numba's cache locator for keeperlab's kernels: one subfolder of CACHE_DIR per source
     folder, as numba's own NUMBA_CACHE_DIR locator lays it out."""
 
-    folder = ""
-
     def __init__(self, py_func, py_file):
         self._py_file = py_file
         self._lineno = py_func.__code__.co_firstlineno
-        self._cache_path = os.path.join(CACHE_DIR, self.folder,
-                                        self.get_suitable_cache_subpath(py_file))
+        self._cache_path = os.path.join(CACHE_DIR, self.get_suitable_cache_subpath(py_file))
 
     def get_cache_path(self):
         return self._cache_path
-
-
-class _PythonCallLocator(_KernelLocator):
-    folder = PYTHON_CALLS
 
 
 class _KernelCacheImpl(caching.FunctionCache._impl_class):
@@ -96,26 +73,13 @@ class _KernelCacheImpl(caching.FunctionCache._impl_class):
     _locator_classes = [_KernelLocator, *caching.FunctionCache._impl_class._locator_classes]
 
 
-class _PythonCallCacheImpl(caching.FunctionCache._impl_class):
-    # no fallback: numba's own locators would put a Python entry where its twin's fallback
-    # goes, under the same names, and a Python call must never load a wrapperless overload
-    _locator_classes = [_PythonCallLocator]
-
-
 class _KernelCache(caching.FunctionCache):
     _impl_class = _KernelCacheImpl
 
 
-class _PythonCallCache(caching.FunctionCache):
-    _impl_class = _PythonCallCacheImpl
-
-
-WRAPPERLESS = {"nopython": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
-
-
-class _CompiledCalls(CPUDispatcher):
-    """A kernel as other kernels call it: without the Python entry, and typed by its
-    arguments' types (a literal argument as its type: ``Literal[int](2)`` as ``int64``)."""
+class _Kernel(CPUDispatcher):
+    """numba's CPU dispatcher, typing every call from compiled code by its arguments' types
+    (a literal argument as its type: ``Literal[int](2)`` as ``int64``)."""
 
     def get_call_template(self, args, kws):
         args = tuple(types.unliteral(a) for a in args)
@@ -123,33 +87,11 @@ class _CompiledCalls(CPUDispatcher):
         return super().get_call_template(args, kws)
 
 
-class _Kernel(CPUDispatcher):
-    """numba's CPU dispatcher for calls from Python; in compiled code numba sees its twin
-    :attr:`compiled_calls` instead."""
-
-    @functools.cached_property
-    def compiled_calls(self):
-        """The twin the calls from compiled code go to, cached where this kernel is
-        (not at all where it is not)."""
-        twin = _CompiledCalls(py_func=self.py_func, locals={}, targetoptions=WRAPPERLESS)
-        if not isinstance(self._cache, NullCache):
-            twin._cache = _KernelCache(self.py_func)  # what Dispatcher.enable_caching does
-        return twin
-
-    @property
-    def _numba_type_(self):
-        return types.Dispatcher(self.compiled_calls)
-
-
 def kernel(function):
-    """``numba.njit(function)`` cached in :data:`CACHE_DIR`, calls from other kernels compiled
-    per argument type and without the Python entry (:class:`_Kernel`); ``function`` itself
-    under ``NUMBA_DISABLE_JIT``."""
+    """``numba.njit(function)`` compiled per argument type (:class:`_Kernel`) and cached in
+    :data:`CACHE_DIR`; ``function`` itself under ``NUMBA_DISABLE_JIT``."""
     if numba.config.DISABLE_JIT:
         return function
     dispatcher = _Kernel(py_func=function, locals={}, targetoptions={"nopython": True})
-    try:
-        dispatcher._cache = _PythonCallCache(function)
-    except RuntimeError:  # CACHE_DIR cannot be written: calls from Python compile uncached
-        pass
+    dispatcher._cache = _KernelCache(function)  # what Dispatcher.enable_caching does
     return dispatcher
