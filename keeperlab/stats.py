@@ -73,6 +73,23 @@ def rank_biserial(differences):
     return float((positive - negative) / (positive + negative))
 
 
+def _sign_flip_ways(doubled, length):
+    """The distribution of W+ x 2 over all sign flips of the given doubled ranks: entry s is
+    the probability that the positive ranks sum to s / 2 (``length`` entries). Each rank is
+    added (positive sign) or not, with probability 1/2; only the prefix that the ranks so far
+    can reach is updated, in place, with the arithmetic of the plain recursion
+    ``ways = 0.5 * (ways + ways shifted by r)``, so every entry has the same bits."""
+    ways = np.zeros(length)
+    ways[0] = 1.0
+    reach = 0
+    for r in doubled:
+        reach += int(r)
+        head = ways[: reach + 1]
+        head[r:] += head[:-r].copy()
+        head *= 0.5
+    return ways
+
+
 def signed_rank_greater(differences):
     """(W+, exact one-sided p-value P(W+ >= observed), n non-zero) for paired differences."""
     d = np.asarray(differences, dtype=float)
@@ -81,13 +98,41 @@ def signed_rank_greater(differences):
         return 0.0, 1.0, 0
     doubled = np.rint(2 * stats.rankdata(np.abs(d))).astype(np.int64)  # mid-ranks x 2
     observed = int(doubled[d > 0].sum())
-    ways = np.zeros(int(doubled.sum()) + 1)
-    ways[0] = 1.0
-    for r in doubled:  # each rank is added (positive sign) or not, with probability 1/2
-        shifted = np.zeros_like(ways)
-        shifted[r:] = ways[:-r]
-        ways = 0.5 * (ways + shifted)
+    ways = _sign_flip_ways(doubled, int(doubled.sum()) + 1)
     return observed / 2.0, float(min(1.0, ways[observed:].sum())), int(d.size)
+
+
+def signed_rank_p_values(samples):
+    """:func:`signed_rank_greater`'s p-value of each row of ``samples`` (paired differences,
+    one sample per row), computed for all rows at once and equal to it bit for bit: the
+    rows' sign-flip distributions are built side by side with the same arithmetic per entry
+    (a zero difference, dropped there, leaves a row as it is here: 0.5 * (w + w) is w), and
+    each row's tail is summed over its own distribution's length."""
+    d = np.asarray(samples, dtype=float)
+    if d.ndim != 2 or d.shape[1] == 0 or not np.all(np.isfinite(d)):
+        raise ValueError("samples must be a 2-D array of finite numbers, one sample per row")
+    zeros = (d == 0).sum(axis=1, keepdims=True)
+    # the mid-ranks of |d| among a row's non-zero values are its ranks among all values less
+    # the number of zeros (which tie below every non-zero value)
+    ranks = stats.rankdata(np.abs(d), axis=1) - zeros
+    doubled = np.where(d != 0, np.rint(2 * ranks), 0).astype(np.int64)
+    observed = np.where(d > 0, doubled, 0).sum(axis=1)
+    lengths = doubled.sum(axis=1) + 1
+    # each row's distribution behind a margin of zeros as wide as the largest rank, so that a
+    # row shifted by its rank r reads r entries to its left
+    margin = int(doubled.max())
+    ways = np.zeros((d.shape[0], margin + int(lengths.max())))
+    ways[:, margin] = 1.0
+    starts = np.arange(d.shape[0])[:, None] * ways.shape[1] + margin
+    reach, longest = 0, int(lengths.max()) - 1
+    for r in doubled.T:
+        reach = min(reach + int(r.max()), longest)  # no row reaches beyond this yet
+        span = slice(margin, margin + reach + 1)
+        shifted = np.take(ways, starts + np.arange(reach + 1) - r[:, None])
+        ways[:, span] = 0.5 * (ways[:, span] + shifted)
+    ways = ways[:, margin:]
+    return np.array([min(1.0, ways[i, observed[i]:length].sum())
+                     for i, length in enumerate(lengths)])
 
 
 def rank_sum_greater(x, y):
@@ -151,8 +196,5 @@ def power(differences, effect, n=30, alpha=0.05, draws=2000, seed=0):
     d = _counts(differences, "differences")
     shifted = np.round(d - d.mean() + effect)
     rng = np.random.default_rng(seed)
-    hits = 0
-    for _ in range(draws):
-        _, p, _ = signed_rank_greater(rng.choice(shifted, size=n, replace=True))
-        hits += p < alpha
-    return hits / draws
+    samples = np.array([rng.choice(shifted, size=n, replace=True) for _ in range(draws)])
+    return int((signed_rank_p_values(samples) < alpha).sum()) / draws

@@ -52,6 +52,40 @@ def test_rank_sum_refuses_samples_too_large_for_the_exact_table():
         S.rank_sum_greater([], [1.0])
 
 
+def _plain_signed_rank_p(d):
+    """The signed-rank p-value by the plain recursion over whole arrays, as first written."""
+    d = np.asarray(d, dtype=float)
+    d = d[d != 0]
+    if d.size == 0:
+        return 1.0
+    doubled = np.rint(2 * st.rankdata(np.abs(d))).astype(np.int64)
+    observed = int(doubled[d > 0].sum())
+    ways = np.zeros(int(doubled.sum()) + 1)
+    ways[0] = 1.0
+    for r in doubled:
+        shifted = np.zeros_like(ways)
+        shifted[r:] = ways[:-r]
+        ways = 0.5 * (ways + shifted)
+    return float(min(1.0, ways[observed:].sum()))
+
+
+def test_the_signed_rank_p_values_have_the_bits_of_the_plain_recursion():
+    rng = np.random.default_rng(4)
+    samples = [rng.integers(-4, 5, n) for n in (1, 2, 7, 30, 61, 400)]  # ties and zeros
+    samples += [np.zeros(5), np.arange(1.0, 9.0), -np.arange(1.0, 9.0), [0.5, -0.25, 0.5]]
+    for d in samples:
+        assert S.signed_rank_greater(d)[1] == _plain_signed_rank_p(d)
+    # all rows at once, as power draws them: rows with zeros, all zeros, one value
+    rows = rng.integers(-3, 4, (500, 30)).astype(float)
+    rows[:3] = 0.0
+    rows[3] = 2.0
+    rows[4, :29] = 0.0
+    assert S.signed_rank_p_values(rows).tolist() == [_plain_signed_rank_p(d) for d in rows]
+    assert S.signed_rank_p_values(rows[5:6] * 1e3).tolist() == [_plain_signed_rank_p(rows[5])]
+    with pytest.raises(ValueError, match="samples must be a 2-D array"):
+        S.signed_rank_p_values(rows[0])
+
+
 def test_signed_rank_by_hand():
     # differences 1, 2, 3 all positive: W+ = 6 is the largest of 2^3 = 8 sign patterns
     assert S.signed_rank_greater([1, 2, 3]) == (6.0, 1 / 8, 3)
