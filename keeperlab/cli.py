@@ -138,6 +138,18 @@ def build_parser():
     abl.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     abl.set_defaults(run=_ablation)
 
+    comp = commands.add_parser(
+        "compile",
+        help="compile every kernel into the cache, so that the next runs start at once",
+        description="Compile (or load) every kernel of the trials, the recording, the replay, "
+                    "Sarsa and the vector env into keeperlab's numba cache "
+                    "(keeperlab.precompile), on two processes.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    comp.add_argument("--processes", type=_positive_int, default=2,
+                      help="1 compiles in this process; more than 2 gain nothing")
+    comp.set_defaults(run=_compile)
+
     ren = commands.add_parser(
         "render",
         help="draw one trial as an animated GIF",
@@ -378,6 +390,15 @@ def _ablation(args):
           f"{args.store}, {time.perf_counter() - start:.0f} s")
     print(result.summary[["reading", "success_rate", "ci_low", "ci_high", "consistent"]]
           .to_string(index=False))
+    return 0
+
+
+def _compile(args):
+    from .kernels.jit import CACHE_DIR
+    from .precompile import precompile
+
+    seconds = precompile(args.processes)
+    print(f"kernels compiled or loaded in {seconds:.1f} s: {CACHE_DIR}")
     return 0
 
 

@@ -33,6 +33,7 @@ class Artefact:
     smoke: dict
     outputs: tuple = field(default_factory=tuple)  # relative to the output folder
     needs: tuple = ()  # ids of the artefacts whose outputs the notebook reads
+    kernels: bool = True  # whether the notebook runs the simulator's compiled kernels
 
 
 ARTEFACTS = (
@@ -51,13 +52,13 @@ ARTEFACTS = (
              outputs=("paper/tables/table4-base-team.md", "paper/tables/table5-random.md",
                       "paper/tables/table6-study1-test.md", "paper/tables/baselines.md",
                       "paper/figures/fig10-study1-boxplot.png"),
-             needs=("experiments",)),
+             needs=("experiments",), kernels=False),
     Artefact("study2", "study2.ipynb", "Study II: Tables VII-VIII, Figs 11-12, power",
              full={}, smoke={},
              outputs=("paper/tables/table7-sarsa.md", "paper/tables/table8-study2-test.md",
                       "paper/figures/fig11-training-curve.png",
                       "paper/figures/fig12-study2-boxplot.png"),
-             needs=("experiments",)),
+             needs=("experiments",), kernels=False),
     Artefact("figures", "figures.ipynb", "explanatory figures 2, 4, 5, 6, 7, 9",
              full={"snapshot_seed": 7}, smoke={"snapshot_seed": 7},
              outputs=tuple(f"paper/figures/{s}.png" for s in (
@@ -92,7 +93,7 @@ ARTEFACTS = (
     Artefact("report", "report.ipynb", "the reproduction report paper/README.md",
              full={"reference_dir": "", "notebook_dir": ""},
              smoke={"reference_dir": "", "notebook_dir": ""},
-             outputs=("paper/README.md",), needs=("experiments",)),
+             outputs=("paper/README.md",), needs=("experiments",), kernels=False),
 )
 BY_ID = {a.id: a for a in ARTEFACTS}
 
@@ -117,7 +118,10 @@ def run(only=None, smoke=False, output_dir=REPOSITORY, overrides=None, progress=
     notebooks go to ``output_dir/paper/notebooks``. ``jobs`` notebooks run at once, each
     once the chosen notebooks it reads from (``Artefact.needs``) have finished, in registry
     order otherwise; with 1, one after the other in registry order. The outputs do not depend
-    on ``jobs``. ``progress`` shows a bar over the notebooks. Returns the output files
+    on ``jobs``; with more than one, the kernels the notebooks run are first compiled into
+    the cache on two processes (:func:`keeperlab.precompile.precompile`), so that the
+    notebooks load them rather than each compiling the same kernels at once. ``progress``
+    shows a bar over the notebooks. Returns the output files
     written, in registry order. If a notebook fails, the ones running finish, no other
     starts, and the first failure is raised."""
     import papermill
@@ -160,6 +164,10 @@ def run(only=None, smoke=False, output_dir=REPOSITORY, overrides=None, progress=
         if missing:
             raise RuntimeError(f"notebook {artefact.notebook} did not write {missing}")
 
+    if jobs > 1 and any(a.kernels for a in chosen):
+        from .precompile import precompile
+
+        precompile(2, vector_env=False)  # no notebook steps the vector env
     with tqdm(total=len(chosen), disable=not progress, unit="notebook", desc="reproduce") as bar:
         for _ in _in_order_of_needs(chosen, execute, jobs):
             bar.update()

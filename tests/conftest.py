@@ -1,9 +1,25 @@
-"""Shared fixtures."""
+"""Shared fixtures, and the kernels compiled on two processes before the test workers start."""
 
 import numpy as np
 import pytest
 
 from keeperlab import TrialRules
+
+
+def pytest_configure(config):
+    """With two or more xdist workers (``pytest -n 2``, as ``tox -e test`` runs), the
+    controller first fills the kernel cache on two processes (:mod:`keeperlab.precompile`):
+    otherwise each worker compiles the same call tree at the same time, the first to need it
+    waiting for its own. On a warm cache this only loads (about 2 s)."""
+    workers = getattr(config.option, "numprocesses", None)
+    if hasattr(config, "workerinput") or not isinstance(workers, int) or workers < 2:
+        return
+    from keeperlab.precompile import precompile
+
+    seconds = precompile(2)
+    reporter = config.pluginmanager.get_plugin("terminalreporter")
+    if reporter is not None:
+        reporter.write_line(f"keeperlab kernels compiled or loaded in {seconds:.1f} s")
 
 
 @pytest.fixture

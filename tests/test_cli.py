@@ -54,6 +54,14 @@ def test_reproduce_refuses_no_jobs():
     assert run.returncode != 0 and "--jobs" in run.stderr
 
 
+def test_compile_fills_the_cache_and_refuses_no_processes():
+    run = keeperlab("compile")
+    assert run.returncode == 0, run.stderr
+    assert "kernels compiled or loaded in" in run.stdout
+    run = keeperlab("compile", "--processes", "0")
+    assert run.returncode != 0 and "--processes" in run.stderr
+
+
 def test_train_then_simulate_sarsa(tmp_path):
     weights = tmp_path / "keeper.npz"
     run = keeperlab("train", "--seed", "1", "--out", str(weights), "--max-episodes", "40",

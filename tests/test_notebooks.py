@@ -280,3 +280,41 @@ def test_artefacts_that_need_each_other_are_an_error():
     loop = (replace(first, needs=(second.id,)), replace(second, needs=(first.id,)))
     with pytest.raises(RuntimeError, match="need each other"):
         _schedule(2, artefacts=loop)
+
+
+# the modules whose functions run the simulator's kernels; a notebook marked
+# ``kernels=False`` imports none of them (the precompile step skips a run of only such notebooks)
+KERNEL_MODULES = {"simulator", "sarsa", "experiments", "validation", "ablation", "episodes",
+                  "envs", "sweep", "kernels", "precompile"}
+
+
+def test_a_notebook_without_kernels_imports_no_module_that_runs_them():
+    import keeperlab
+
+    def module(name):
+        return getattr(getattr(keeperlab, name), "__module__", "keeperlab").split(".")[-1]
+
+    runners = KERNEL_MODULES | {n for n in keeperlab.__all__ if module(n) in KERNEL_MODULES}
+    for artefact in registry.ARTEFACTS:
+        notebook = nbformat.read(NOTEBOOKS / artefact.notebook, as_version=4)
+        source = "\n".join(c.source for c in notebook.cells if c.cell_type == "code")
+        imported = set(re.findall(r"from keeperlab\.(\w+)", source))
+        imported |= {n.strip().split(" ")[0] for names in
+                     re.findall(r"from keeperlab import ([\w, ]+)", source)
+                     for n in names.split(",")}
+        assert (not imported & runners) == (not artefact.kernels), artefact.id
+
+
+@pytest.mark.parametrize("only, jobs, compiled", [
+    (None, 2, True), (["report", "study1"], 2, False), (["figures"], 2, True),
+    (None, 1, False)])
+def test_several_jobs_precompile_the_kernels_first_when_a_notebook_runs_them(
+        monkeypatch, only, jobs, compiled):
+    import keeperlab.precompile
+
+    calls = []
+    monkeypatch.setattr(keeperlab.precompile, "precompile",
+                        lambda processes, vector_env: calls.append((processes, vector_env)))
+    monkeypatch.setattr(registry, "_in_order_of_needs", lambda chosen, execute, jobs: iter(()))
+    registry.run(only=only, jobs=jobs)
+    assert calls == ([(2, False)] if compiled else [])

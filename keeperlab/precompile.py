@@ -1,0 +1,138 @@
+"""Compile every kernel that keeperlab's entry points call into the disk cache
+(:mod:`keeperlab.kernels.jit`) on two processes, before anything calls them.
+
+numba compiles one kernel at a time, depth first from the kernel called: a cycle
+(:func:`keeperlab.kernels.trial.step_cycle`) types the world models, then the attacker's
+decision (the largest part), then the keeper's decision and the physics. Each kernel is
+compiled once per cache, by whichever process gets to it first; a process that finds a callee
+in the cache loads it instead. So two processes share the work when they enter the tree from
+opposite ends:
+
+- the first lane compiles a cycle from the top (the attacker's decision first), then, with the
+  cycle in the cache, the trials, the recording and the replay of recorded states;
+- the second compiles what the first reaches last, the keeper's decisions (the Agent2D
+  goalkeeper and the HFO actions) and the physics, then waits until the cycle is in the
+  cache and compiles Sarsa's training and evaluation and the vector env on top of it, while
+  the first compiles the trials.
+
+On an empty cache, 2 cores: the second lane has the keeper and the physics at 25 s and waits
+until 37 s, when the first has the cycle; the first ends at 53 s, the second at 55 s, and
+64 s with the vector env (9 s), which the notebooks do not use.
+
+The compiled code is the same as when the entry points compile themselves (same kernels,
+argument types and cache), so nothing a kernel computes depends on this; only the wall time
+of an empty cache does (measured in ``benchmarks/README.md``). On a warm cache each lane only
+loads, in about a second.
+"""
+
+import multiprocessing
+import time
+
+import numpy as np
+
+from .checks import check_int
+
+CYCLE_WAIT_S = 600.0  # the second lane goes on without the cycle after this long
+
+
+def _cycle():
+    from .simulator import KeeperAction, Trial
+
+    Trial(seed=0).step(KeeperAction.AGENT2D)
+
+
+def _replay_states():
+    from .kernels import referee
+    from .kernels import trial as kt
+    from .rules import TrialRules
+
+    rules = TrialRules().to_array()
+    rng = np.random.default_rng(0)
+    state = kt.new_state()
+    referee.reset_field(state, rules, rng)
+    return state[None, :].copy(), rules, rng
+
+
+def _trials_and_replay():
+    from . import simulator
+    from .kernels import replay
+
+    simulator.warm_up()
+    simulator.trace("agent2d", episodes=1)
+    states, rules, rng = _replay_states()
+    replay.attacker_commands(states)
+    replay.play_out(states, rules, 0, 1, rng, rng)
+
+
+def _keeper_and_physics():
+    from .kernels import replay
+    from .kernels import trial as kt
+
+    states, _, rng = _replay_states()
+    replay.keeper_commands(states, np.array([kt.BEHAVIOUR_AGENT2D]), False)
+    replay.physics_steps(states, np.zeros((1, 2, 3)), rng, 1.0)
+
+
+def _sarsa():
+    from . import sarsa
+
+    sarsa.warm_up(training=True, evaluating=True)
+
+
+def _vector_env():
+    try:
+        from .envs import GoalkeeperVectorEnv
+    except ImportError:  # the vector env needs the gym extra
+        return
+    env = GoalkeeperVectorEnv(num_envs=2)
+    env.reset(seed=0)
+    env.step(np.zeros(2, dtype=np.int64))
+
+
+def _first_lane(cycle_ready):
+    try:
+        _cycle()
+    finally:  # the second lane never waits on a lane that failed
+        cycle_ready.set()
+    _trials_and_replay()
+
+
+def _second_lane(cycle_ready, vector_env):
+    _keeper_and_physics()
+    cycle_ready.wait(CYCLE_WAIT_S)
+    _sarsa()
+    if vector_env:
+        _vector_env()
+
+
+def precompile(processes=2, vector_env=True):
+    """Load or compile every kernel of the trials, the recording, the replay, Sarsa and (with
+    ``vector_env``, when the gym extra is installed) the native vector env: on two processes
+    (the two lanes above), or in this one with ``processes=1``. More than two gain nothing,
+    as there are two lanes. Returns the wall time in seconds; raises ``RuntimeError`` if a
+    lane failed (its traceback is printed by the process)."""
+    processes = check_int("processes", processes, 1)
+    if not isinstance(vector_env, bool):
+        raise ValueError(f"vector_env must be True or False, got {vector_env!r}")
+    start = time.perf_counter()
+    if processes == 1:
+        _cycle()
+        _trials_and_replay()
+        _keeper_and_physics()
+        _sarsa()
+        if vector_env:
+            _vector_env()
+        return time.perf_counter() - start
+    context = multiprocessing.get_context()
+    cycle_ready = context.Event()
+    lanes = [context.Process(target=_first_lane, args=(cycle_ready,), name="first lane"),
+             context.Process(target=_second_lane, args=(cycle_ready, vector_env),
+                             name="second lane")]
+    for lane in lanes:
+        lane.start()
+    for lane in lanes:
+        lane.join()
+    failed = [f"{lane.name} (exit code {lane.exitcode})" for lane in lanes if lane.exitcode != 0]
+    if failed:
+        raise RuntimeError(f"precompile: {', '.join(failed)} failed")
+    return time.perf_counter() - start
