@@ -5,6 +5,8 @@ import pytest
 
 from keeperlab import TrialRules
 
+PRECOMPILED = pytest.StashKey[float]()  # the seconds the precompile took
+
 
 def pytest_configure(config):
     """With two or more xdist workers (``pytest -n 2``, as ``tox -e test`` runs), the
@@ -16,10 +18,13 @@ def pytest_configure(config):
         return
     from keeperlab.precompile import precompile
 
-    seconds = precompile(2)
-    reporter = config.pluginmanager.get_plugin("terminalreporter")
-    if reporter is not None:
-        reporter.write_line(f"keeperlab kernels compiled or loaded in {seconds:.1f} s")
+    config.stash[PRECOMPILED] = precompile(2)
+
+
+def pytest_report_header(config):
+    if PRECOMPILED in config.stash:
+        return (f"keeperlab kernels compiled or loaded on two processes in "
+                f"{config.stash[PRECOMPILED]:.1f} s")
 
 
 @pytest.fixture
