@@ -1,9 +1,17 @@
 """Shared fixtures, and the kernels compiled on two processes before the test workers start."""
 
+import os
+
 import numpy as np
 import pytest
 
 from keeperlab import TrialRules
+
+# The tests' subprocesses (``python -m keeperlab``, ``python -c``) import the keeperlab the tests
+# import. Python would put the working folder first on their path, and there, under tox, lies
+# the checkout rather than the installed wheel: its kernels would compile again into a cache of
+# their own (a cache is per source path). Python 3.11+ reads this; 3.10 compiles them again.
+os.environ["PYTHONSAFEPATH"] = "1"
 
 PRECOMPILED = pytest.StashKey[float]()  # the seconds the precompile took
 
