@@ -157,9 +157,13 @@ def run(only=None, smoke=False, output_dir=REPOSITORY, overrides=None, progress=
     def execute(artefact):
         executed, parameters = calls[artefact.id]
         executed.parent.mkdir(parents=True, exist_ok=True)
+        # the kernel starts in notebooks/ (nbclient's resources path): papermill's own ``cwd``
+        # changes this process's folder for the whole run, which with several jobs at once
+        # could start a kernel in the folder another notebook's end restored
         papermill.execute_notebook(str(NOTEBOOKS / artefact.notebook), str(executed),
-                                   parameters=parameters, cwd=str(NOTEBOOKS),
-                                   progress_bar=False, kernel_name="python3")
+                                   parameters=parameters, progress_bar=False,
+                                   kernel_name="python3",
+                                   resources={"metadata": {"path": str(NOTEBOOKS)}})
         missing = [o for o in artefact.outputs if not (output_dir / o).exists()]
         if missing:
             raise RuntimeError(f"notebook {artefact.notebook} did not write {missing}")

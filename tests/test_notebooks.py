@@ -318,3 +318,35 @@ def test_several_jobs_precompile_the_kernels_first_when_a_notebook_runs_them(
     monkeypatch.setattr(registry, "_in_order_of_needs", lambda chosen, execute, jobs: iter(()))
     registry.run(only=only, jobs=jobs)
     assert calls == ([(2, False)] if compiled else [])
+
+
+def test_notebooks_run_at_once_each_start_in_the_notebooks_folder(monkeypatch, tmp_path):
+    """Each kernel starts in the notebooks' folder and the run never moves this process to
+    another folder: papermill's own ``cwd`` did, for a whole notebook, in every job's thread at once,
+    so a kernel could start in the folder another notebook's end had just restored."""
+    import os
+
+    folder = tmp_path / "notebooks"
+    folder.mkdir()
+    probes = []
+    for name in ("first", "second", "third"):
+        notebook = nbformat.v4.new_notebook()
+        notebook.cells = [
+            nbformat.v4.new_code_cell('output_dir = "."', metadata={"tags": ["parameters"]}),
+            nbformat.v4.new_code_cell(
+                f"import os, pathlib\npathlib.Path(output_dir, '{name}.txt').write_text(os.getcwd())")]
+        notebook.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
+                                           "language": "python"}
+        nbformat.write(notebook, folder / f"{name}.ipynb")
+        probes.append(registry.Artefact(name, f"{name}.ipynb", name, full={}, smoke={},
+                                        outputs=(f"{name}.txt",), kernels=False))
+    monkeypatch.setattr(registry, "NOTEBOOKS", folder)
+    monkeypatch.setattr(registry, "ARTEFACTS", tuple(probes))
+    monkeypatch.setattr(registry, "BY_ID", {a.id: a for a in probes})
+    monkeypatch.chdir(tmp_path)
+    moves = []
+    change = os.chdir
+    monkeypatch.setattr(os, "chdir", lambda path: (moves.append(str(path)), change(path)))
+    registry.run(output_dir=tmp_path / "out", jobs=2)
+    assert {(tmp_path / "out" / f"{a.id}.txt").read_text() for a in probes} == {str(folder)}
+    assert set(moves) <= {str(tmp_path)}  # papermill's file handler "changes" to where it is
