@@ -10,6 +10,7 @@ output, the report's images must resolve from ``notebooks/``, and the README's s
 must make such a run notebook clean again. Then the registry's parameter checks, and the
 notebooks as saved in notebooks/: no outputs."""
 
+import gc
 import json
 import os
 import re
@@ -320,12 +321,13 @@ def test_several_jobs_precompile_the_kernels_first_when_a_notebook_runs_them(
     assert calls == ([(2, False)] if compiled else [])
 
 
+# jupyter_core's run_sync keeps an event loop per thread, which nbclient never closes: the job
+# threads' loops and kernel sockets are collected at the end of the test, not in a later one
+@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")
 def test_notebooks_run_at_once_each_start_in_the_notebooks_folder(monkeypatch, tmp_path):
     """Each kernel starts in the notebooks' folder and the run never moves this process to
     another folder: papermill's own ``cwd`` did, for a whole notebook, in every job's thread at once,
     so a kernel could start in the folder another notebook's end had just restored."""
-    import os
-
     folder = tmp_path / "notebooks"
     folder.mkdir()
     probes = []
@@ -350,3 +352,4 @@ def test_notebooks_run_at_once_each_start_in_the_notebooks_folder(monkeypatch, t
     registry.run(output_dir=tmp_path / "out", jobs=2)
     assert {(tmp_path / "out" / f"{a.id}.txt").read_text() for a in probes} == {str(folder)}
     assert set(moves) <= {str(tmp_path)}  # papermill's file handler "changes" to where it is
+    gc.collect()
