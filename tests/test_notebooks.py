@@ -325,8 +325,8 @@ def test_several_jobs_precompile_the_kernels_first_when_a_notebook_runs_them(
 # threads' loops and kernel sockets are collected at the end of the test, not in a later one
 @pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")
 def test_notebooks_run_at_once_each_start_in_the_notebooks_folder(monkeypatch, tmp_path):
-    """Each kernel starts in the notebooks' folder and the run never moves this process to
-    another folder: papermill's own ``cwd`` did, for a whole notebook, in every job's thread at once,
+    """Each kernel starts in the notebooks' folder, given to it, and the process is never moved
+    there: papermill's own ``cwd`` moved it for a whole notebook, in every job's thread at once,
     so a kernel could start in the folder another notebook's end had just restored."""
     folder = tmp_path / "notebooks"
     folder.mkdir()
@@ -351,5 +351,7 @@ def test_notebooks_run_at_once_each_start_in_the_notebooks_folder(monkeypatch, t
     monkeypatch.setattr(os, "chdir", lambda path: (moves.append(str(path)), change(path)))
     registry.run(output_dir=tmp_path / "out", jobs=2)
     assert {(tmp_path / "out" / f"{a.id}.txt").read_text() for a in probes} == {str(folder)}
-    assert set(moves) <= {str(tmp_path)}  # papermill's file handler "changes" to where it is
+    # papermill's file handler still moves to the folder it last saw for each read and write
+    # (shared state across the threads too, but it starts no kernel); never to the notebooks'
+    assert str(folder) not in moves
     gc.collect()
