@@ -26,6 +26,7 @@ loads, in about a second.
 """
 
 import multiprocessing
+import threading
 import time
 
 import numpy as np
@@ -115,13 +116,10 @@ def precompile(processes=2, vector_env=True):
     if not isinstance(vector_env, bool):
         raise ValueError(f"vector_env must be True or False, got {vector_env!r}")
     start = time.perf_counter()
-    if processes == 1:
-        _cycle()
-        _trials_and_replay()
-        _keeper_and_physics()
-        _sarsa()
-        if vector_env:
-            _vector_env()
+    if processes == 1:  # the lanes one after the other: the cycle is cached when the second waits
+        cycle_ready = threading.Event()
+        _first_lane(cycle_ready)
+        _second_lane(cycle_ready, vector_env)
         return time.perf_counter() - start
     context = multiprocessing.get_context()
     cycle_ready = context.Event()

@@ -32,11 +32,7 @@ def signatures():
     return called
 
 
-P._cycle()
-P._trials_and_replay()
-P._keeper_and_physics()
-P._sarsa()
-P._vector_env()
+P.precompile(1)
 before = signatures()
 
 from keeperlab import Convergence, KeeperAction, Trial, evaluate, simulate, train
