@@ -121,9 +121,9 @@ def run(only=None, smoke=False, output_dir=REPOSITORY, overrides=None, progress=
     on ``jobs``; with more than one, the kernels the notebooks run are first compiled into
     the cache on two processes (:func:`keeperlab.precompile.precompile`), so that the
     notebooks load them rather than each compiling the same kernels at once. ``progress``
-    shows a bar over the notebooks. Returns the output files
-    written, in registry order. If a notebook fails, the ones running finish, no other
-    starts, and the first failure is raised."""
+    shows a bar over the notebooks. Returns the output files written, in registry order. If a
+    notebook fails, the ones running finish, no other starts, and the first failure is
+    raised."""
     import papermill
 
     ids = list(only) if only else [a.id for a in ARTEFACTS]

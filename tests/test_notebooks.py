@@ -213,14 +213,19 @@ def test_jobs_must_be_a_positive_count():
         registry.run(only=["report"], jobs=0)
 
 
+def _code(artefact):
+    """The code cells of an artefact's notebook, as saved in notebooks/."""
+    notebook = nbformat.read(NOTEBOOKS / artefact.notebook, as_version=4)
+    return "\n".join(c.source for c in notebook.cells if c.cell_type == "code")
+
+
 def test_each_notebook_needs_the_notebooks_whose_data_it_reads():
     """A notebook that reads ``data / "x.csv"`` needs the artefact that writes it, and an
     artefact needs only ones before it (so one job runs them in registry order)."""
     writer = {o: a.id for a in registry.ARTEFACTS for o in a.outputs if o.startswith("data/")}
     position = {a.id: i for i, a in enumerate(registry.ARTEFACTS)}
     for artefact in registry.ARTEFACTS:
-        notebook = nbformat.read(NOTEBOOKS / artefact.notebook, as_version=4)
-        source = "\n".join(c.source for c in notebook.cells if c.cell_type == "code")
+        source = _code(artefact)
         read = {f"data/{name}" for name in re.findall(r'data / "([^"]+)"', source)}
         wanted = {writer[f] for f in read if f in writer} - {artefact.id}
         assert wanted <= set(artefact.needs), artefact.id
@@ -297,8 +302,7 @@ def test_a_notebook_without_kernels_imports_no_module_that_runs_them():
 
     runners = KERNEL_MODULES | {n for n in keeperlab.__all__ if module(n) in KERNEL_MODULES}
     for artefact in registry.ARTEFACTS:
-        notebook = nbformat.read(NOTEBOOKS / artefact.notebook, as_version=4)
-        source = "\n".join(c.source for c in notebook.cells if c.cell_type == "code")
+        source = _code(artefact)
         imported = set(re.findall(r"from keeperlab\.(\w+)", source))
         imported |= {n.strip().split(" ")[0] for names in
                      re.findall(r"from keeperlab import ([\w, ]+)", source)
