@@ -9,15 +9,17 @@ in the cache loads it instead. So two processes share the work when they enter t
 opposite ends:
 
 - the first lane compiles a cycle from the top (the attacker's decision first), then, with the
-  cycle in the cache, the trials, the recording and the replay of recorded states;
-- the second compiles what the first reaches last, the keeper's decisions (the Agent2D
-  goalkeeper and the HFO actions) and the physics, then waits until the cycle is in the
-  cache and compiles Sarsa's training and evaluation and the vector env on top of it, while
-  the first compiles the trials.
+  cycle in the cache, the trials and the recording (one kernel), then the vector env, or
+  without it the play-out of recorded states;
+- the second compiles what the first reaches last: the keeper's decisions (the Agent2D
+  goalkeeper and the HFO actions), the physics, the attacker's neck, the keeper's
+  View_Tactical and the perception of the quantised mode, then the attacker's replay (its
+  decision being cached by then); it waits until the cycle is in the cache, compiles Sarsa's
+  training and evaluation (one kernel) on top of it, then the play-out when the first lane
+  has the vector env.
 
-On an empty cache, 2 cores: the second lane has the keeper and the physics at 25 s and waits
-until 37 s, when the first has the cycle; the first ends at 53 s, the second at 55 s, and
-64 s with the vector env (9 s), which the notebooks do not use.
+On an empty cache, 2 cores, with the vector env: the second lane waits from 42 s until 44 s,
+when the first has the cycle; the first ends at 62 s, the second at 59 s.
 
 The compiled code is the same as when the entry points compile themselves (same kernels,
 argument types and cache), so nothing a kernel computes depends on this; only the wall time
@@ -54,14 +56,17 @@ def _replay_states():
     return state[None, :].copy(), rules, rng
 
 
-def _trials_and_replay():
+def _trials():
     from . import simulator
-    from .kernels import replay
 
     simulator.warm_up()
     simulator.trace("agent2d", episodes=1)
+
+
+def _play_out():
+    from .kernels import replay
+
     states, rules, rng = _replay_states()
-    replay.attacker_commands(states)
     replay.play_out(states, rules, 0, 1, rng, rng)
 
 
@@ -72,6 +77,24 @@ def _keeper_and_physics():
     states, _, rng = _replay_states()
     replay.keeper_commands(states, np.array([kt.BEHAVIOUR_AGENT2D]), False)
     replay.physics_steps(states, np.zeros((1, 2, 3)), rng, 1.0)
+
+
+def _views():
+    from .kernels import attacker_view, perception, view
+    from .kernels import trial as kt
+
+    state = _replay_states()[0][0]
+    seen, table, _ = kt.new_scratch()
+    # the argument types of decide's calls (the precompile test checks they are the same)
+    attacker_view.look(state, 0, 0.0, 0, False)
+    view.choose_view(state, state.copy(), np.zeros((2, 3))[1], True, table)
+    perception.perceive(state, int(kt.ATTACKER), seen)
+
+
+def _attacker_replay():
+    from .kernels import replay
+
+    replay.attacker_commands(_replay_states()[0])
 
 
 def _sarsa():
@@ -90,20 +113,26 @@ def _vector_env():
     env.step(np.zeros(2, dtype=np.int64))
 
 
-def _first_lane(cycle_ready):
+def _first_lane(cycle_ready, vector_env):
     try:
         _cycle()
     finally:  # the second lane never waits on a lane that failed
         cycle_ready.set()
-    _trials_and_replay()
+    _trials()
+    if vector_env:
+        _vector_env()
+    else:
+        _play_out()
 
 
 def _second_lane(cycle_ready, vector_env):
     _keeper_and_physics()
+    _views()
+    _attacker_replay()
     cycle_ready.wait(CYCLE_WAIT_S)
     _sarsa()
     if vector_env:
-        _vector_env()
+        _play_out()
 
 
 def precompile(processes=2, vector_env=True):
@@ -118,12 +147,13 @@ def precompile(processes=2, vector_env=True):
     start = time.perf_counter()
     if processes == 1:  # the lanes one after the other: the cycle is cached when the second waits
         cycle_ready = threading.Event()
-        _first_lane(cycle_ready)
+        _first_lane(cycle_ready, vector_env)
         _second_lane(cycle_ready, vector_env)
         return time.perf_counter() - start
     context = multiprocessing.get_context()
     cycle_ready = context.Event()
-    lanes = [context.Process(target=_first_lane, args=(cycle_ready,), name="first lane"),
+    lanes = [context.Process(target=_first_lane, args=(cycle_ready, vector_env),
+                             name="first lane"),
              context.Process(target=_second_lane, args=(cycle_ready, vector_env),
                              name="second lane")]
     for lane in lanes:

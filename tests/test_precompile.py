@@ -35,6 +35,12 @@ def signatures():
 P.precompile(1)
 before = signatures()
 
+# the kernels the second lane compiles out of the middle of a cycle: the cache holds one type
+# of each, so the lane asked for the types the cycle asks for
+from keeperlab.kernels import attacker_view, perception, view
+print([len(d._cache._cache_file._load_index())
+       for d in (attacker_view.look, view.choose_view, perception.perceive)])
+
 from keeperlab import Convergence, KeeperAction, Trial, evaluate, simulate, train
 from keeperlab import validation
 from keeperlab.envs import GoalkeeperVectorEnv
@@ -65,7 +71,8 @@ def test_after_precompile_the_entry_points_compile_no_kernel():
     run = subprocess.run([sys.executable, "-c", ENTRY_POINTS], capture_output=True, text=True,
                          timeout=600)
     assert run.returncode == 0, run.stderr
-    new, counts = run.stdout.strip().splitlines()[-2:]
+    views, new, counts = run.stdout.strip().splitlines()[-3:]
+    assert views == "[1, 1, 1]"
     assert new == "[]"
     assert int(counts.split()[1]) >= 8  # the entry points the precompile calls
 

@@ -1285,7 +1285,7 @@ def believes_kickable(state, p, reach):
         abs(state[BY] + state[BVY] * travel) > PITCH_HALF_WIDTH
 
 
-@kernel
+@kernel(inline=True)
 def attacker_command(state, command):
     """The attacker's body command for this cycle; returns its decision code (DECISION_*)."""
     return attacker_command_with(state, command, np.empty((INTERCEPT_CANDIDATES, N_FIELDS)))

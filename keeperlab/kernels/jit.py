@@ -87,11 +87,22 @@ class _Kernel(CPUDispatcher):
         return super().get_call_template(args, kws)
 
 
-def kernel(function):
+def kernel(function=None, *, inline=False):
     """``numba.njit(function)`` compiled per argument type (:class:`_Kernel`) and cached in
-    :data:`CACHE_DIR`; ``function`` itself under ``NUMBA_DISABLE_JIT``."""
+    :data:`CACHE_DIR`; ``function`` itself under ``NUMBA_DISABLE_JIT``.
+
+    ``@kernel(inline=True)`` marks a wrapper whose body numba copies into each kernel that
+    calls it (``njit(inline="always")``), so that it is no library of its own: every
+    library is optimised and turned into machine code with its whole call tree, so a wrapper
+    around the cycle costs a compile of the whole cycle (``benchmarks/README.md``). Called
+    from Python, it compiles as any kernel."""
+    if function is None:
+        return lambda f: kernel(f, inline=inline)
     if numba.config.DISABLE_JIT:
         return function
-    dispatcher = _Kernel(py_func=function, locals={}, targetoptions={"nopython": True})
+    options = {"nopython": True}
+    if inline:
+        options["inline"] = "always"
+    dispatcher = _Kernel(py_func=function, locals={}, targetoptions=options)
     dispatcher._cache = _KernelCache(function)  # what Dispatcher.enable_caching does
     return dispatcher

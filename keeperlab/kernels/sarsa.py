@@ -222,7 +222,7 @@ def learn_step(weights, traces, action, active, m, r, terminal, next_q, learner,
         decay_traces(slot, pair, value, count, discount * learner[LAMBDA], learner[CUTOFF])
 
 
-@kernel
+@kernel(inline=True)
 def play_decision(state, rules, action, learner, world_rng, commands, decisions, scratch):
     """Play ``action`` for up to ``learner[INTERVAL]`` cycles; returns (outcome, cycles played,
     the decision's reward R)."""
@@ -292,7 +292,7 @@ def next_decision(obs, r, cycles, terminal, coder_low, coder_width, coder_offset
     return next_action, m_next
 
 
-@kernel
+@kernel(inline=True)
 def sarsa_episode(state, rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks,
                   radix, weights, learner, learn, placement_rng, world_rng, policy_rng,
                   commands, decisions, scratch, traces, obs, active, next_active, actions):
@@ -335,31 +335,17 @@ def _scratch(weights, coder_offsets):
 
 
 @kernel
-def sarsa_run(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix, weights,
-              learner, episodes, learn, placement_rng, world_rng, policy_rng):
-    """``episodes`` consecutive trials of the Sarsa keeper (``weights`` updated in place when
-    ``learn``); returns outcomes, trial lengths and the decisions per action (MOVE,
-    INTERCEPT)."""
-    state, commands, decisions, scratch, traces, obs, active, next_active, actions = _scratch(
-        weights, coder_offsets)
-    outcomes = np.zeros(episodes, dtype=np.int64)
-    cycles = np.zeros(episodes, dtype=np.int64)
-    for e in range(episodes):
-        outcomes[e], cycles[e] = sarsa_episode(
-            state, rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
-            weights, learner, learn, placement_rng, world_rng, policy_rng, commands, decisions,
-            scratch, traces, obs, active, next_active, actions)
-    return outcomes, cycles, actions
-
-
-@kernel
-def sarsa_train(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
-                weights, learner, max_episodes, window, tolerance, patience, min_episodes,
-                placement_rng, world_rng, policy_rng):
-    """Train until convergence: after every ``window`` episodes the window's success rate is
-    appended to the curve; the run has converged once the cumulative mean of the curve moved
-    by less than ``tolerance`` at each of the last ``patience`` windows and at least
-    ``min_episodes`` were played. Returns (outcomes, cycles, curve, episodes, converged)."""
+def sarsa_play(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
+               weights, learner, max_episodes, learn, window, tolerance, patience,
+               min_episodes, placement_rng, world_rng, policy_rng):
+    """Up to ``max_episodes`` consecutive trials of the Sarsa keeper, ``weights`` updated in
+    place when ``learn``. After every ``window`` episodes the window's success rate is
+    appended to the curve; the run stops once the cumulative mean of the curve moved by less
+    than ``tolerance`` at each of the last ``patience`` windows and at least ``min_episodes``
+    were played (never with ``tolerance`` 0). One kernel for training and evaluation: each
+    kernel that calls the cycle is compiled with the whole of it (``benchmarks/README.md``).
+    Returns (outcomes, cycles, curve, episodes, converged, decisions per action (MOVE,
+    INTERCEPT))."""
     state, commands, decisions, scratch, traces, obs, active, next_active, actions = _scratch(
         weights, coder_offsets)
     outcomes = np.zeros(max_episodes, dtype=np.int64)
@@ -373,7 +359,7 @@ def sarsa_train(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks
     for e in range(max_episodes):
         outcomes[e], cycles[e] = sarsa_episode(
             state, rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
-            weights, learner, True, placement_rng, world_rng, policy_rng, commands, decisions,
+            weights, learner, learn, placement_rng, world_rng, policy_rng, commands, decisions,
             scratch, traces, obs, active, next_active, actions)
         played = e + 1
         if outcomes[e] != GOAL:
@@ -388,4 +374,28 @@ def sarsa_train(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks
             if calm >= patience and played >= min_episodes:
                 converged = True
                 break
-    return outcomes[:played], cycles[:played], curve[: played // window], played, converged
+    return (outcomes[:played], cycles[:played], curve[: played // window], played, converged,
+            actions)
+
+
+def sarsa_run(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix, weights,
+              learner, episodes, learn, placement_rng, world_rng, policy_rng):
+    """``episodes`` trials of :func:`sarsa_play`, learning when ``learn``: (outcomes, cycles,
+    decisions per action)."""
+    outcomes, cycles, _, _, _, actions = sarsa_play(
+        rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix, weights,
+        learner, episodes, learn, episodes, 0.0, 1, episodes, placement_rng, world_rng,
+        policy_rng)
+    return outcomes, cycles, actions
+
+
+def sarsa_train(rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
+                weights, learner, max_episodes, window, tolerance, patience, min_episodes,
+                placement_rng, world_rng, policy_rng):
+    """:func:`sarsa_play` learning until convergence: (outcomes, cycles, curve, episodes,
+    converged)."""
+    outcomes, cycles, curve, played, converged, _ = sarsa_play(
+        rules, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix, weights,
+        learner, max_episodes, True, window, tolerance, patience, min_episodes, placement_rng,
+        world_rng, policy_rng)
+    return outcomes, cycles, curve, played, converged

@@ -101,7 +101,7 @@ def keeper_command(state, rules, behaviour, command, table):
     return -1
 
 
-@kernel
+@kernel(inline=True)
 def decide(state, rules, behaviour, commands, scratch):
     """Both agents' body commands for this cycle, each decided on what it perceives
     (``TrialRules.perception``): with "world" the keeper on its world model and the attacker
@@ -197,37 +197,6 @@ def policy_behaviour(policy, policy_rng):
 
 
 @kernel
-def run_trial(state, rules, policy, placement_rng, world_rng, policy_rng, commands, decisions,
-              scratch):
-    """Reset the field and play one trial to its end; returns (outcome, cycles)."""
-    reset_field(state, rules, placement_rng)
-    outcome = IN_GAME
-    while outcome == IN_GAME:
-        outcome = step_cycle(state, rules, policy_behaviour(policy, policy_rng), world_rng,
-                             commands, decisions, scratch)
-    return outcome, int(state[CYCLE])
-
-
-@kernel
-def run_trials(rules, policy, episodes, placement_rng, world_rng, policy_rng):
-    """Play ``episodes`` consecutive trials (body angles carry over as in HFO).
-
-    Returns int64 arrays of outcomes and trial lengths in cycles, and the counts of the
-    Agent2D flowchart paths taken (zeros for other keepers).
-    """
-    state = new_state()
-    commands = np.zeros((2, 3))
-    decisions = np.zeros(N_PATHS, dtype=np.int64)
-    outcomes = np.zeros(episodes, dtype=np.int64)
-    cycles = np.zeros(episodes, dtype=np.int64)
-    scratch = new_scratch()
-    for e in range(episodes):
-        outcomes[e], cycles[e] = run_trial(state, rules, policy, placement_rng, world_rng,
-                                           policy_rng, commands, decisions, scratch)
-    return outcomes, cycles, decisions
-
-
-@kernel
 def _grow(rows, size):
     bigger = np.zeros((2 * rows.shape[0], size))
     bigger[: rows.shape[0]] = rows
@@ -235,16 +204,19 @@ def _grow(rows, size):
 
 
 @kernel
-def record_trials(rules, policy, episodes, placement_rng, world_rng, policy_rng):
-    """Play ``episodes`` trials as :func:`run_trials` does, recording every cycle.
+def play_trials(rules, policy, episodes, record, placement_rng, world_rng, policy_rng):
+    """Play ``episodes`` consecutive trials (body angles carry over as in HFO), recording
+    every cycle when ``record``. One kernel for both: each kernel that calls the cycle is
+    compiled with the whole of it (``benchmarks/README.md``).
 
-    Returns ``rows`` (float64[n, STATE_SIZE + 8]): for each cycle of each trial, from its start
-    state (t = 0) to its terminal state, the state at the start of the cycle, then the
-    attacker's and the keeper's body commands of that cycle (kind, first, second; zeros at the
-    terminal state), the keeper behaviour played and the trial's index; and the trials'
-    outcomes and lengths."""
+    Returns int64 arrays of outcomes and trial lengths in cycles, the counts of the Agent2D
+    flowchart paths taken (zeros for other keepers), and ``rows`` (float64[n, STATE_SIZE +
+    8]; no rows unless ``record``): for each cycle of each trial, from its start state (t =
+    0) to its terminal state, the state at the start of the cycle, then the attacker's and
+    the keeper's body commands of that cycle (kind, first, second; zeros at the terminal
+    state), the keeper behaviour played and the trial's index."""
     width = STATE_SIZE + 8
-    rows = np.zeros((max(64, 128 * episodes), width))
+    rows = np.zeros((max(64, 128 * episodes) if record else 0, width))
     n = 0
     state = new_state()
     commands = np.zeros((2, 3))
@@ -256,19 +228,36 @@ def record_trials(rules, policy, episodes, placement_rng, world_rng, policy_rng)
         reset_field(state, rules, placement_rng)
         outcome = IN_GAME
         while True:
-            if n == rows.shape[0]:
-                rows = _grow(rows, width)
-            rows[n, :STATE_SIZE] = state
-            rows[n, STATE_SIZE + 7] = e
+            if record:
+                if n == rows.shape[0]:
+                    rows = _grow(rows, width)
+                rows[n, :STATE_SIZE] = state
+                rows[n, STATE_SIZE + 7] = e
             if outcome != IN_GAME:
-                n += 1
+                if record:
+                    n += 1
                 break
             behaviour = policy_behaviour(policy, policy_rng)
             outcome = step_cycle(state, rules, behaviour, world_rng, commands, decisions, scratch)
-            rows[n, STATE_SIZE:STATE_SIZE + 3] = commands[0]
-            rows[n, STATE_SIZE + 3:STATE_SIZE + 6] = commands[1]
-            rows[n, STATE_SIZE + 6] = behaviour
-            n += 1
+            if record:
+                rows[n, STATE_SIZE:STATE_SIZE + 3] = commands[0]
+                rows[n, STATE_SIZE + 3:STATE_SIZE + 6] = commands[1]
+                rows[n, STATE_SIZE + 6] = behaviour
+                n += 1
         outcomes[e] = outcome
         cycles[e] = int(state[CYCLE])
-    return rows[:n], outcomes, cycles
+    return outcomes, cycles, decisions, rows[:n]
+
+
+def run_trials(rules, policy, episodes, placement_rng, world_rng, policy_rng):
+    """:func:`play_trials` without recording: (outcomes, cycles, decisions)."""
+    outcomes, cycles, decisions, _ = play_trials(rules, policy, episodes, False, placement_rng,
+                                                 world_rng, policy_rng)
+    return outcomes, cycles, decisions
+
+
+def record_trials(rules, policy, episodes, placement_rng, world_rng, policy_rng):
+    """:func:`play_trials` recording every cycle: (rows, outcomes, cycles)."""
+    outcomes, cycles, _, rows = play_trials(rules, policy, episodes, True, placement_rng,
+                                            world_rng, policy_rng)
+    return rows, outcomes, cycles
