@@ -258,8 +258,10 @@ class GoalkeeperVectorEnv(VectorEnv):
         if seed is not None or self._rngs is None:
             self._seed(seed)
             self._states[:] = 0.0
-        kv.reset_all(self._states, self._rules, self._rngs, self._obs)
-        self._pending[:] = False
+        self._pending[:] = True  # every trial reset by one step (which clears pending)
+        kv.step_all(self._states, self._rules, self._rngs, np.zeros(self.num_envs, dtype=np.int64),
+                    self.decision_interval, self._pending, self._obs, self._rewards,
+                    self._terminated, self._outcomes)
         return self._obs.copy(), {"outcome": np.full(self.num_envs, Outcome.IN_GAME.name,
                                                      dtype=object),
                                   "_outcome": np.ones(self.num_envs, dtype=np.bool_)}

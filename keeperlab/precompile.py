@@ -9,17 +9,16 @@ in the cache loads it instead. So two processes share the work when they enter t
 opposite ends:
 
 - the first lane compiles a cycle from the top (the attacker's decision first), then, with the
-  cycle in the cache, the trials and the recording (one kernel), then the vector env, or
-  without it the play-out of recorded states;
+  cycle in the cache, the trials and the recording (one kernel), the play-out of recorded
+  states and the vector env;
 - the second compiles what the first reaches last: the keeper's decisions (the Agent2D
   goalkeeper and the HFO actions), the physics, the attacker's neck, the keeper's
   View_Tactical and the perception of the quantised mode, then the attacker's replay (its
-  decision being cached by then); it waits until the cycle is in the cache, compiles Sarsa's
-  training and evaluation (one kernel) on top of it, then the play-out when the first lane
-  has the vector env.
+  decision being cached by then); it waits until the cycle is in the cache and compiles
+  Sarsa's training and evaluation (one kernel) on top of it.
 
-On an empty cache, 2 cores, with the vector env: the second lane waits from 42 s until 44 s,
-when the first has the cycle; the first ends at 62 s, the second at 59 s.
+On an empty cache, 2 cores, with the vector env: the second lane waits from 42 s until 45 s,
+when the first has the cycle, and ends at 56 s; the first ends at 59 s.
 
 The compiled code is the same as when the entry points compile themselves (same kernels,
 argument types and cache), so nothing a kernel computes depends on this; only the wall time
@@ -119,20 +118,17 @@ def _first_lane(cycle_ready, vector_env):
     finally:  # the second lane never waits on a lane that failed
         cycle_ready.set()
     _trials()
+    _play_out()
     if vector_env:
         _vector_env()
-    else:
-        _play_out()
 
 
-def _second_lane(cycle_ready, vector_env):
+def _second_lane(cycle_ready):
     _keeper_and_physics()
     _views()
     _attacker_replay()
     cycle_ready.wait(CYCLE_WAIT_S)
     _sarsa()
-    if vector_env:
-        _play_out()
 
 
 def precompile(processes=2, vector_env=True):
@@ -148,14 +144,13 @@ def precompile(processes=2, vector_env=True):
     if processes == 1:  # the lanes one after the other: the cycle is cached when the second waits
         cycle_ready = threading.Event()
         _first_lane(cycle_ready, vector_env)
-        _second_lane(cycle_ready, vector_env)
+        _second_lane(cycle_ready)
         return time.perf_counter() - start
     context = multiprocessing.get_context()
     cycle_ready = context.Event()
     lanes = [context.Process(target=_first_lane, args=(cycle_ready, vector_env),
                              name="first lane"),
-             context.Process(target=_second_lane, args=(cycle_ready, vector_env),
-                             name="second lane")]
+             context.Process(target=_second_lane, args=(cycle_ready,), name="second lane")]
     for lane in lanes:
         lane.start()
     for lane in lanes:

@@ -86,7 +86,7 @@ def in_agent_start(state, rules):
     return state[CYCLE] < rules[rp.AGENT_NOOPS]
 
 
-@kernel
+@kernel(inline=True)
 def keeper_command(state, rules, behaviour, command, table):
     """Body command of the keeper for a behaviour code, reading the interception table
     ``table`` of this decision; returns the Agent2D flowchart path taken, or -1 for the

@@ -15,7 +15,7 @@ from .sarsa import keeper_observation, reward
 from .trial import BEHAVIOUR_NOOP, in_agent_start, new_scratch, step_cycle
 
 
-@kernel
+@kernel(inline=True)
 def reset_trial(state, rules, rng, commands, decisions, scratch):
     """``GoalkeeperEnv.reset``'s loop: HFO's resetField, then the agent's NOOP start cycles;
     a trial that ends during them is replaced by the next one (HFO's agent never sees it)."""
@@ -36,25 +36,14 @@ def _observe(state, rules, buffer, obs, i):
 
 
 @kernel
-def reset_all(states, rules, rngs, obs):
-    """Reset every trial; the first observations into ``obs`` (float32[n, 6])."""
-    commands = np.zeros((2, 3))
-    decisions = np.zeros(N_PATHS, dtype=np.int64)
-    scratch = new_scratch()
-    buffer = np.zeros(obs.shape[1])
-    for i in range(states.shape[0]):
-        reset_trial(states[i], rules, rngs[i], commands, decisions, scratch)
-        _observe(states[i], rules, buffer, obs, i)
-
-
-@kernel
 def step_all(states, rules, rngs, actions, interval, pending, obs, rewards, terminated,
              outcomes):
     """One step of every trial: a trial whose last step ended it (``pending[i]``) is reset
     instead (its action ignored, reward 0, not terminated: next-step autoreset); the others
     play ``actions[i]`` for up to ``interval`` cycles. Writes the observations, rewards,
     terminations and outcome codes (-1 for a reset trial), and sets ``pending`` for the next
-    step."""
+    step. With every trial pending it is the reset of them all: one kernel for both, as each
+    kernel that calls the cycle is compiled with the whole of it (``benchmarks/README.md``)."""
     commands = np.zeros((2, 3))
     decisions = np.zeros(N_PATHS, dtype=np.int64)
     scratch = new_scratch()
