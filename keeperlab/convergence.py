@@ -39,7 +39,7 @@ class Convergence:
 def convergence_point(successes, convergence=Convergence()):
     """The number of episodes after which :class:`Convergence` stops a training whose
     episodes ended in ``successes`` (booleans, in order), or None if it does not within
-    them. The same rule as the training kernel (``kernels.sarsa.sarsa_train``), for
+    them. The same rule as the training kernel (``kernels.sarsa.sarsa_play``), for
     trainings played elsewhere (keeperlab's learner on the real HFO server)."""
     c = convergence
     successes = np.asarray(successes, dtype=bool)
