@@ -58,9 +58,9 @@ def test_the_chain_takes_the_forward_self_pass_when_unopposed():
 
 def test_the_generators_reject_what_the_keeper_reaches_first():
     state = make_state(ball=(30.6, 0.0), attacker=(30.0, 0.0, 0.0), keeper=(33.0, 0.0, 180.0))
-    assert att.short_dribble_goalie_first(state, A, 33.5, 0.0, 5)
-    assert att.self_pass_goalie_first(state, A, 34.0, 0.0, 6)
-    assert not att.short_dribble_goalie_first(state, A, 31.5, -3.0, 3)
+    assert att.short_dribble_goalie_first(state, A, 33.5, 0.0, 5, att.goalie_turns_max(state))
+    assert att.self_pass_goalie_first(state, A, 34.0, 0.0, 6, att.goalie_turns_max(state))
+    assert not att.short_dribble_goalie_first(state, A, 31.5, -3.0, 3, att.goalie_turns_max(state))
     row, out = search(state)
     assert row >= 0  # something safe remains: it does not run at the keeper
     assert abs(out[row, att.C_TY]) > 1.0 or out[row, att.C_TX] < 32.0
@@ -281,20 +281,22 @@ def test_the_self_pass_check_starts_from_where_the_goalie_was_last_seen():
     # (:645). Believed (predicted) far off the course, last seen three cycles ago on it.
     state = make_state(ball=(30.6, 0.0), attacker=(30.0, 0.0, 0.0), keeper=(40.0, 14.0, 180.0))
     target = (40.0, 0.0)
-    assert not att.self_pass_goalie_first(state, A, *target, 8)  # seen now: far off
+    turns = att.goalie_turns_max(state)
+    assert not att.self_pass_goalie_first(state, A, *target, 8, turns)  # seen now: far off
     state[S.AK_KNOWN] = 1.0
     state[S.AK_POS_COUNT] = 3.0
     state[S.AK_SEEN_X], state[S.AK_SEEN_Y] = 41.0, 1.0
-    assert att.self_pass_goalie_first(state, A, *target, 8)
+    assert att.self_pass_goalie_first(state, A, *target, 8, turns)
     # the range grows by the count: 10.4 m from the receive point, a goalie seen 3 cycles
     # ago is within 1 m/cycle x (9 + 3) + 1.3 m, and its count bonus brings it there in time;
     # within 9 cycles alone it would have been left out as too far
     state = make_state(ball=(30.6, 0.0), attacker=(30.0, 0.0, 0.0), keeper=(50.0, 3.0, 180.0))
     state[S.AK_KNOWN] = 1.0
     state[S.AK_SEEN_X], state[S.AK_SEEN_Y] = 50.0, 3.0
-    assert not att.self_pass_goalie_first(state, A, *target, 9)
+    turns = att.goalie_turns_max(state)
+    assert not att.self_pass_goalie_first(state, A, *target, 9, turns)
     state[S.AK_POS_COUNT] = 3.0
-    assert att.self_pass_goalie_first(state, A, *target, 9)
+    assert att.self_pass_goalie_first(state, A, *target, 9, turns)
 
 
 def test_turning_forward_counts_a_stale_goalie_nearer():

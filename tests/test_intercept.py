@@ -142,3 +142,19 @@ def test_decay_power_lookups_give_the_bits_of_the_inline_powers():
         assert intercept.ball_decay_power_of(float(k)) == expected[2, k]
     # numba's integer power multiplies, pow does not: the two tables must not be mixed up
     assert not np.array_equal(expected[0], expected[1]) or numba.config.DISABLE_JIT
+
+
+def test_no_turn_prediction_exceeds_the_most_turns_at_its_speed():
+    # the generators skip the prediction where max_turn_cycles already decides
+    rng = np.random.default_rng(11)
+    for _ in range(20_000):
+        speed = rng.uniform(0.0, 1.2)
+        body, target = rng.uniform(-180.0, 180.0, 2)
+        distance = rng.uniform(0.0, 40.0)
+        dist_thr = rng.uniform(0.5, 3.0)
+        turns = intercept.predict_player_turn_cycle(body, speed, distance, target, dist_thr,
+                                                    bool(rng.integers(2)))
+        assert turns <= intercept.max_turn_cycles(speed)
+    # and the bound is reached: a target behind, far off
+    assert intercept.predict_player_turn_cycle(0.0, 0.8, 30.0, 180.0, 1.0, False) == \
+        intercept.max_turn_cycles(0.8)

@@ -61,6 +61,7 @@ from .intercept import (
     ball_rest_position,
     ball_travel_factor,
     cycles_to_reach_distance,
+    max_turn_cycles,
     player_travel_factor,
     predict_player_turn_cycle,
     self_kickable,
@@ -561,18 +562,29 @@ def in_penalty_area(x, y):
 
 
 @kernel
-def _goalie_in_time(state, n_dash, bonus, step, dx, dy, control, back_dash, stale_turns):
+def goalie_turns_max(state):
+    """The most turns the goalie's turn prediction can give it, as it moves now
+    (:func:`.intercept.max_turn_cycles`)."""
+    return max_turn_cycles(norm(state[KEEPER + PVX], state[KEEPER + PVY]))
+
+
+@kernel
+def _goalie_in_time(state, n_dash, bonus, step, dx, dy, control, back_dash, stale_turns,
+                    turns_max):
     """The generators' last goalie test: its ``n_dash`` dashes, its turns towards (dx, dy)
     from its inertia point (plus one cycle when it turns), less its ``bonus``, fit into the
     attacker's ``step`` cycles. A body not seen for more than a cycle (bodyCount > 1) counts
     ``stale_turns`` turns instead of the predicted ones (short_dribble_generator.cpp:788-796,
-    self_pass_generator.cpp:681)."""
+    self_pass_generator.cpp:681). ``turns_max`` (:func:`goalie_turns_max`) bounds the
+    predicted turns: in time with that many, the prediction is not needed."""
     if n_dash - bonus > step:
         return False  # turns only add cycles
     k = KEEPER
     if state[AK_BODY_COUNT] > 1.0:
         n_turn = stale_turns
     else:
+        if n_dash + turns_max + 1 - bonus <= step:
+            return True
         n_turn = predict_player_turn_cycle(state[k + BODY],
                                            norm(state[k + PVX], state[k + PVY]),
                                            norm(dx, dy), direction_deg(dx, dy), control,
@@ -582,7 +594,7 @@ def _goalie_in_time(state, n_dash, bonus, step, dx, dy, control, back_dash, stal
 
 
 @kernel
-def short_dribble_goalie_first(state, p, tx, ty, step):
+def short_dribble_goalie_first(state, p, tx, ty, step, turns_max):
     """``ShortDribbleGenerator::checkOpponent`` against the goalie (short_dribble_generator.cpp:
     716-865): whether it gets to the trap point (tx, ty) no later than ``step`` cycles. Its
     inertia point after ``step`` cycles is compared with the trap point: control (1.30 m for
@@ -620,11 +632,12 @@ def short_dribble_goalie_first(state, p, tx, ty, step):
     ahead = ((gx - state[BX]) * kick_x + (gy - state[BY]) * kick_y) > \
         DRIBBLE_AHEAD * norm(kick_x, kick_y)
     bonus += min(state[AK_POS_COUNT], 8.0 if ahead else 4.0)
-    return _goalie_in_time(state, n_dash, bonus, step, tx - ox, ty - oy, control, True, 1)
+    return _goalie_in_time(state, n_dash, bonus, step, tx - ox, ty - oy, control, True, 1,
+                           turns_max)
 
 
 @kernel
-def self_pass_goalie_first(state, p, tx, ty, step):
+def self_pass_goalie_first(state, p, tx, ty, step, turns_max):
     """``SelfPassGenerator::checkOpponent`` against the goalie (self_pass_generator.cpp:582-784):
     whether it reaches the receive point (tx, ty) no later than the attacker's ``step``
     cycles. From where it was last seen, with the velocity it was seen with, its inertia
@@ -670,7 +683,8 @@ def self_pass_goalie_first(state, p, tx, ty, step):
         # (self_pass_generator.cpp:707-725)
         penalty = 1.0 if tx > SELF_PASS_PENALTY_X else 0.0
         bonus = min(max(0.0, state[AK_POS_COUNT] - penalty), 3.0)
-    return _goalie_in_time(state, n_dash, bonus, step, tx - ox, ty - oy, control, False, 0)
+    return _goalie_in_time(state, n_dash, bonus, step, tx - ox, ty - oy, control, False, 0,
+                           turns_max)
 
 
 @kernel
@@ -765,6 +779,7 @@ def short_dribbles(state, p, cache, out, n):
     rate = kick_power_rate(state, p)
     body = state[p + BODY]
     slowed = norm(state[p + PVX], state[p + PVY]) * PLAYER_DECAY  # after the kick cycle
+    turns_max = goalie_turns_max(state)
     for i in range(DRIBBLE_DIRECTIONS):
         offset = 360.0 * i / DRIBBLE_DIRECTIONS
         angle = normalize_deg(body + offset)
@@ -798,7 +813,7 @@ def short_dribbles(state, p, cache, out, n):
             next_gap = norm(state[BX] + vx - cache[0, 0], state[BY] + vy - cache[0, 1])
             if next_gap < KICK_COLLISION_DISTANCE:
                 continue
-            if short_dribble_goalie_first(state, p, tx, ty, cycles):
+            if short_dribble_goalie_first(state, p, tx, ty, cycles, turns_max):
                 continue
             n = _add(out, n, state_value(state, tx, ty), vx, vy, tx, ty, turns, dashes,
                      DECISION_SHORT_DRIBBLE)
@@ -817,6 +832,7 @@ def self_passes(state, p, cache, out, n):
     max_dash = 13 if x < 10.0 else (15 if x < 20.0 else SELF_PASS_MAX_DASH)
     max_turn = MAX_MOMENT / (1.0 + INERTIA_MOMENT * slowed)
     gux, guy = unit_deg(state[KEEPER + BODY])
+    turns_max = goalie_turns_max(state)
     for i in range(SELF_PASS_DIRECTIONS):
         offset = normalize_deg(360.0 * i / SELF_PASS_DIRECTIONS)
         turns = 0
@@ -846,7 +862,7 @@ def self_passes(state, p, cache, out, n):
                     and norm(state[BX] + vx - cache[0, 0],
                              state[BY] + vy - cache[0, 1]) >= KICK_COLLISION_DISTANCE
                     and not goalie_controls_next(state, state[BX] + vx, state[BY] + vy, gux, guy)
-                    and not self_pass_goalie_first(state, p, tx, ty, cycles)):
+                    and not self_pass_goalie_first(state, p, tx, ty, cycles, turns_max)):
                 found += 1
                 n = _add(out, n, state_value(state, tx, ty), vx, vy, tx, ty, turns, dashes,
                          DECISION_SELF_PASS)

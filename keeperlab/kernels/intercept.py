@@ -190,7 +190,19 @@ def predict_player_turn_cycle(body, speed, distance, target_angle, dist_thr, bac
     return turns
 
 
-
+@kernel
+def max_turn_cycles(speed):
+    """The most turns :func:`predict_player_turn_cycle` gives a player moving at ``speed``:
+    those for a target 180 deg off against the least margin. Its turn loop subtracts the
+    same steps from any start angle (at most 180 deg, the margin at least 15 deg), and a
+    rounded subtraction keeps the order of its operands, so no target needs more."""
+    angle = 180.0
+    turns = 0
+    while angle > TURN_MARGIN_MIN:
+        angle -= MAX_MOMENT / (1.0 + INERTIA_MOMENT * speed)
+        speed *= PLAYER_DECAY
+        turns += 1
+    return turns
 
 
 # --- PlayerIntercept: another player's reach as a player's world model predicts it --------
