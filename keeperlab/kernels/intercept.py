@@ -182,6 +182,13 @@ def predict_player_turn_cycle(body, speed, distance, target_angle, dist_thr, bac
     margin = 180.0
     if dist_thr < distance:
         margin = max(TURN_MARGIN_MIN, math.degrees(math.asin(dist_thr / distance)))
+    return turns_within(angle, margin, speed)
+
+
+@kernel
+def turns_within(angle, margin, speed):
+    """Turns until ``angle`` (deg) is within ``margin``, each rotating at most 180 / (1 + 5 v)
+    for a player moving at v, v decaying between turns."""
     turns = 0
     while angle > margin:
         angle -= MAX_MOMENT / (1.0 + INERTIA_MOMENT * speed)
@@ -193,16 +200,10 @@ def predict_player_turn_cycle(body, speed, distance, target_angle, dist_thr, bac
 @kernel
 def max_turn_cycles(speed):
     """The most turns :func:`predict_player_turn_cycle` gives a player moving at ``speed``:
-    those for a target 180 deg off against the least margin. Its turn loop subtracts the
-    same steps from any start angle (at most 180 deg, the margin at least 15 deg), and a
+    those for a target 180 deg off against the least margin. :func:`turns_within` subtracts
+    the same steps from any start angle (at most 180 deg, the margin at least 15 deg), and a
     rounded subtraction keeps the order of its operands, so no target needs more."""
-    angle = 180.0
-    turns = 0
-    while angle > TURN_MARGIN_MIN:
-        angle -= MAX_MOMENT / (1.0 + INERTIA_MOMENT * speed)
-        speed *= PLAYER_DECAY
-        turns += 1
-    return turns
+    return turns_within(180.0, TURN_MARGIN_MIN, speed)
 
 
 # --- PlayerIntercept: another player's reach as a player's world model predicts it --------
