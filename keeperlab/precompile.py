@@ -17,8 +17,9 @@ opposite ends:
   decision being cached by then); it waits until the cycle is in the cache and compiles
   Sarsa's training and evaluation (one kernel) on top of it.
 
-On an empty cache, 2 cores, with the vector env: the second lane waits from 42 s until 45 s,
-when the first has the cycle, and ends at 56 s; the first ends at 59 s.
+On an empty cache, 2 cores, with the vector env: the second lane waits from 41 s until 43 s,
+when the first has the cycle, and ends at 53 s; the first ends at 53 s without the vector env
+and 57 s with it.
 
 The compiled code is the same as when the entry points compile themselves (same kernels,
 argument types and cache), so nothing a kernel computes depends on this; only the wall time
