@@ -252,6 +252,12 @@ class GoalkeeperVectorEnv(VectorEnv):
                              f"got {seed!r}")
         self._rngs = typed.List([seeding.np_random(s)[0] for s in seeds])
 
+    def _step_all(self, actions):
+        """One step of every trial in one compiled call (:func:`.kernels.vector.step_all`),
+        into the env's buffers; a pending trial is reset instead."""
+        kv.step_all(self._states, self._rules, self._rngs, actions, self.decision_interval,
+                    self._pending, self._obs, self._rewards, self._terminated, self._outcomes)
+
     def reset(self, *, seed=None, options=None):
         """Reset every trial. With a seed each trial starts afresh (as a seeded single env);
         without one the players keep their body angles and the generators go on."""
@@ -259,9 +265,7 @@ class GoalkeeperVectorEnv(VectorEnv):
             self._seed(seed)
             self._states[:] = 0.0
         self._pending[:] = True  # every trial reset by one step (which clears pending)
-        kv.step_all(self._states, self._rules, self._rngs, np.zeros(self.num_envs, dtype=np.int64),
-                    self.decision_interval, self._pending, self._obs, self._rewards,
-                    self._terminated, self._outcomes)
+        self._step_all(np.zeros(self.num_envs, dtype=np.int64))
         return self._obs.copy(), {"outcome": np.full(self.num_envs, Outcome.IN_GAME.name,
                                                      dtype=object),
                                   "_outcome": np.ones(self.num_envs, dtype=np.bool_)}
@@ -273,9 +277,7 @@ class GoalkeeperVectorEnv(VectorEnv):
                              f"(INTERCEPT), got {actions!r}")
         if self._rngs is None:
             raise RuntimeError("call reset() before step()")
-        kv.step_all(self._states, self._rules, self._rngs, actions.astype(np.int64),
-                    self.decision_interval, self._pending, self._obs, self._rewards,
-                    self._terminated, self._outcomes)
+        self._step_all(actions.astype(np.int64))
         played = self._outcomes >= 0
         outcome = np.where(played, OUTCOME_NAMES[np.maximum(self._outcomes, 0)],
                            Outcome.IN_GAME.name).astype(object)
