@@ -156,6 +156,28 @@ except ImportError:  # a baseline from before them: each cycle allocates its own
     @numba.njit
     def attacker_decides(s, command, scratch):
         return ka.attacker_command(s, command)
+try:  # the generators as the chain search runs them, pruned by its bounds, since it does
+    from keeperlab.kernels.attacker import new_bounds, self_passes_within, short_dribbles_within
+
+    @numba.njit
+    def _bounds(s):  # the chain search's bounds before any course: the current state's value
+        return new_bounds(ka.state_value(s, s[ATTACKER + PX], s[ATTACKER + PY]), ka.NOT_FOUND)
+
+    @numba.njit
+    def short_dribbles(s, cache, out):
+        return short_dribbles_within(s, ATTACKER, cache, out, 0, _bounds(s), True)
+
+    @numba.njit
+    def self_passes(s, cache, out):
+        return self_passes_within(s, ATTACKER, cache, out, 0, _bounds(s), True)
+except ImportError:  # a baseline from before it: every course in full
+    @numba.njit
+    def short_dribbles(s, cache, out):
+        return ka.short_dribbles(s, ATTACKER, cache, out, 0)
+
+    @numba.njit
+    def self_passes(s, cache, out):
+        return ka.self_passes(s, ATTACKER, cache, out, 0)
 from keeperlab.simulator import KEEPERS, generators
 from keeperlab.tilecoding import TileCoder
 
@@ -174,8 +196,8 @@ ROWS = (
     (SHOOT, 1, "shoot: do_shoot (ball kickable, within 30 m)"),
     (SHOOT_SEARCH, 2, "shoot generator (best_shot)"),
     (CHAIN, 1, "chain search (no shot taken)"),
-    (SHORT_DRIBBLES, 2, "short dribble generator"),
-    (SELF_PASSES, 2, "self-pass generator"),
+    (SHORT_DRIBBLES, 2, "short dribble generator (pruned from the current state)"),
+    (SELF_PASSES, 2, "self-pass generator (pruned from the current state)"),
     (HOLD, 1, "hold ball (chain keeps the ball)"),
     (ATT_SELF_REACH, 1, "own reach, SelfInterceptV13 (ball not kickable)"),
     (ATT_OPP_REACH, 1, "keeper's reach, PlayerIntercept (ball not kickable)"),
@@ -305,9 +327,9 @@ def _run(code, states, true, att, kee, flags, decisions, commands, behaviours, r
         elif code == CHAIN and chains:
             sink += ka.chain_search(s, A, False, 0.0, 0.0, out)
         elif code == SHORT_DRIBBLES and chains:
-            sink += ka.short_dribbles(s, A, cache, out, 0)
+            sink += short_dribbles(s, cache, out)
         elif code == SELF_PASSES and chains:
-            sink += ka.self_passes(s, A, cache, out, 0)
+            sink += self_passes(s, cache, out)
         elif code == HOLD and chains and flags[i, F_HOLDS]:
             ka.hold_ball(s, A, command)
             sink += command[1]

@@ -12,6 +12,8 @@ from keeperlab.kernels import attacker as att
 from keeperlab.kernels import commands as cmd
 from keeperlab.kernels import kick_table as kt
 from keeperlab.kernels import state as S
+from keeperlab.kernels import trial as ktrial
+from keeperlab.simulator import KEEPERS, generators
 
 A = S.ATTACKER
 REACH = np.empty((att.INTERCEPT_CANDIDATES, att.N_FIELDS))  # interception candidates
@@ -307,3 +309,107 @@ def test_turning_forward_counts_a_stale_goalie_nearer():
     assert att.turn_to_forward(state.copy(), A, command)
     state[S.AK_POS_COUNT] = 2.0
     assert not att.turn_to_forward(state.copy(), A, command)
+
+
+@pytest.fixture(scope="module")
+def kickable_states():
+    """The states of recorded trials in which the attacker has the ball at its feet."""
+    states = []
+    for keeper in ("agent2d", "random"):
+        rows, _, _ = ktrial.record_trials(TrialRules().to_array(), KEEPERS[keeper], 150,
+                                          *generators(5))
+        states += [r[:S.STATE_SIZE] for r in rows if att.self_kickable(r[:S.STATE_SIZE], A)]
+    return states
+
+
+def _choice(state, queued, qx, qy, prune):
+    out = np.empty((att.MAX_CANDIDATES, 9))
+    row = att.chain_search_with(state.copy(), A, queued, qx, qy, out, prune)
+    return row, out[row].copy() if row >= 0 else None
+
+
+def _same_choice(state, queued=False, qx=0.0, qy=0.0):
+    row, course = _choice(state, queued, qx, qy, True)
+    full_row, full_course = _choice(state, queued, qx, qy, False)
+    if row < 0 or full_row < 0:
+        return row == full_row
+    return np.array_equal(course, full_course)
+
+
+def _self_pass_rows(state, best, prune):
+    """The self-pass generator's rows, its bounds starting from ``best``."""
+    cache = np.empty((att.SELF_PASS_MAX_DASH + att.SELF_PASS_MAX_TURNS + 1, 2))
+    out = np.empty((att.MAX_CANDIDATES, 9))
+    n = att.self_passes_within(state, A, cache, out, 0, att.new_bounds(best, att.NOT_FOUND),
+                               prune)
+    return out[:n].copy()
+
+
+def _is_subset(rows, of):
+    return all(any(np.array_equal(row, other) for other in of) for row in rows)
+
+
+def _generated(state, prune):
+    """(rows found, courses that reached the goalie tests) of both generators, the bounds
+    starting from the current state's value."""
+    cache = np.empty((att.SELF_PASS_MAX_DASH + att.SELF_PASS_MAX_TURNS + 1, 2))
+    out = np.empty((att.MAX_CANDIDATES, 9))
+    bounds = att.new_bounds(att.state_value(state, state[A + S.PX], state[A + S.PY]),
+                            att.NOT_FOUND)
+    n = att.short_dribbles_within(state, A, cache, out, 0, bounds, prune)
+    n = att.self_passes_within(state, A, cache, out, n, bounds, prune)
+    return n, bounds[att.B_COURSES]
+
+
+def test_the_pruned_chain_search_chooses_as_the_full_one(kickable_states):
+    # the courses left out before their goalie tests could win neither choice; the queued
+    # dribble of an intention, ahead or near the goal, raises the bounds from the start
+    assert len(kickable_states) > 200
+    pruned = 0
+    for state in kickable_states:
+        assert _same_choice(state)
+        assert _same_choice(state, True, state[S.BX] + 3.0, state[S.BY])
+        assert _same_choice(state, True, 40.0, 5.0)
+        n, courses = _generated(state, True)
+        n_full, full_courses = _generated(state, False)
+        # a direction's courses left out are tested only when needed, so its search may go
+        # on past its tenth course: the count is a bound on the full search's
+        assert courses >= full_courses >= n_full >= n
+        pruned += n < n_full
+        best = att.state_value(state, state[A + S.PX], state[A + S.PY])
+        assert _is_subset(_self_pass_rows(state, best, True), _self_pass_rows(state, best, False))
+    assert pruned > 0.5 * len(kickable_states)  # the pruning does prune
+
+
+def test_a_self_pass_left_out_still_counts_toward_its_directions_ten():
+    # facing away from the goal near it, the courses along the body gain value as they
+    # shorten; the full search keeps ten of them (20 to 6 dashes). Below the bound, the
+    # first four are left out, yet they pass the goalie tests and count: the pruned search
+    # stops after the same ten
+    state = make_state(ball=(44.5, 10.0), attacker=(45.0, 10.0, 180.0), keeper=(52.0, -5.0, 180.0))
+    full = _self_pass_rows(state, att.NOT_FOUND, False)
+    along = full[full[:, att.C_TURNS] == 0]
+    assert list(along[:, att.C_DASHES]) == [20, 18, 16, 14, 12, 10, 9, 8, 7, 6]
+    pruned = _self_pass_rows(state, along[4, att.C_VALUE], True)
+    assert list(pruned[pruned[:, att.C_TURNS] == 0, att.C_DASHES]) == [12, 10, 9, 8, 7, 6]
+    assert _is_subset(pruned, full)
+
+
+@pytest.mark.parametrize("keeper", [(0.0, 30.0, 0.0), (52.0, 0.0, 180.0)])
+def test_the_chain_search_generates_every_course_where_the_evaluation_limit_may_cut(keeper):
+    # unopposed at x = 41 all 60 self-pass directions are open: more courses reach the
+    # goalie tests than the 500 evaluations, and with the goalie far more pass them (the
+    # limit cuts the candidates in the generators' order), with it on its line fewer
+    state = make_state(ball=(41.5, 0.0), attacker=(41.0, 0.0, 0.0), keeper=keeper)
+    n, courses = _generated(state, False)
+    assert courses + 1 > att.CHAIN_MAX_EVALUATIONS
+    assert (n + 1 > att.CHAIN_MAX_EVALUATIONS) == (keeper[0] == 0.0)
+    # the candidates the limit reads are the full search's, in its order
+    cache = np.empty((att.SELF_PASS_MAX_DASH + att.SELF_PASS_MAX_TURNS + 1, 2))
+    full = np.empty((att.MAX_CANDIDATES, 9))
+    att.self_passes(state, A, cache, full, att.short_dribbles(state, A, cache, full, 0))
+    out = np.empty((att.MAX_CANDIDATES, 9))
+    att.chain_search(state.copy(), A, False, 0.0, 0.0, out)
+    assert np.array_equal(out[:n], full[:n])
+    assert _same_choice(state)
+    assert _same_choice(state, True, 45.0, 0.0)

@@ -771,11 +771,62 @@ def _add(out, n, value, vx, vy, tx, ty, turns, dashes, kind):
     return n + 1
 
 
+# the chain search's bounds while the generators run (float64[3]): the best value so far
+# (the current state's, the queued dribble's, the courses found), the best of those that can
+# shoot, and the courses that got as far as the goalie test
+B_BEST, B_SHOOT, B_COURSES = range(3)
+SHOOTABLE = SHOOT_CHANCE_BONUS + SELF_HOLDER_BONUS  # the least value of a state that can shoot
+
+
+@kernel
+def new_bounds(best, best_shoot):
+    """Bounds for the generators (``B_*``) before any course is found."""
+    bounds = np.empty(3)
+    bounds[B_BEST] = best
+    bounds[B_SHOOT] = best_shoot
+    bounds[B_COURSES] = 0.0
+    return bounds
+
+
+@kernel
+def _cannot_win(bounds, x, y):
+    """Whether a course ending at (x, y) loses both of the chain search's choices to one
+    already found (the best value, and for a state that can shoot the best of those that
+    can), told without the shoot test: its value without the shoot bonus is below the best,
+    and with it below both, or the place is too far from the goal to shoot from
+    (:func:`can_shoot_from`'s first test). Strictly below: a tie goes to the generators'
+    order. The values are :func:`state_value`'s sums, term by term."""
+    base = x + max(0.0, GOAL_VALUE_RADIUS - norm(PITCH_HALF_LENGTH - x, y))
+    if base + SELF_HOLDER_BONUS >= bounds[B_BEST]:
+        return False
+    shot = (base + SHOOT_CHANCE_BONUS) + SELF_HOLDER_BONUS
+    if shot < bounds[B_BEST] and shot < bounds[B_SHOOT]:
+        return True
+    return norm(PITCH_HALF_LENGTH - x, y) > SHOOT_CHANCE_DISTANCE
+
+
+@kernel
+def _found(bounds, value):
+    """Raise the bounds by a course found with ``value``."""
+    bounds[B_BEST] = max(bounds[B_BEST], value)
+    if value >= SHOOTABLE:
+        bounds[B_SHOOT] = max(bounds[B_SHOOT], value)
+
+
 @kernel
 def short_dribbles(state, p, cache, out, n):
     """``ShortDribbleGenerator::createCourses``: one kick to a trap point 0.525 m ahead of
     the player after its turns (at most 2) and 4, 3 or 2 dashes, in 16 directions off the
     body; rows appended to ``out`` from ``n``. Returns the new count."""
+    return short_dribbles_within(state, p, cache, out, n, new_bounds(NOT_FOUND, NOT_FOUND),
+                                 False)
+
+
+@kernel
+def short_dribbles_within(state, p, cache, out, n, bounds, prune):
+    """:func:`short_dribbles` counting in ``bounds`` (``B_*``) the courses that reach the
+    goalie test; with ``prune``, leaving out the courses that cannot win
+    (:func:`_cannot_win`) before that test, and raising the bounds by those found."""
     rate = kick_power_rate(state, p)
     body = state[p + BODY]
     slowed = norm(state[p + PVX], state[p + PVY]) * PLAYER_DECAY  # after the kick cycle
@@ -813,10 +864,14 @@ def short_dribbles(state, p, cache, out, n):
             next_gap = norm(state[BX] + vx - cache[0, 0], state[BY] + vy - cache[0, 1])
             if next_gap < KICK_COLLISION_DISTANCE:
                 continue
+            bounds[B_COURSES] += 1.0
+            if prune and _cannot_win(bounds, tx, ty):
+                continue
             if short_dribble_goalie_first(state, p, tx, ty, cycles, turns_max):
                 continue
-            n = _add(out, n, state_value(state, tx, ty), vx, vy, tx, ty, turns, dashes,
-                     DECISION_SHORT_DRIBBLE)
+            value = state_value(state, tx, ty)
+            _found(bounds, value)
+            n = _add(out, n, value, vx, vy, tx, ty, turns, dashes, DECISION_SHORT_DRIBBLE)
     return n
 
 
@@ -825,6 +880,24 @@ def self_passes(state, p, cache, out, n):
     """``SelfPassGenerator::createCourses``: the ball kicked ahead to where the player will
     be after 5..max_dash dashes (at most one turn, 60 directions, at most 10 courses each);
     rows appended to ``out`` from ``n``. Returns the new count."""
+    return self_passes_within(state, p, cache, out, n, new_bounds(NOT_FOUND, NOT_FOUND), False)
+
+
+@kernel
+def _self_pass_clear(state, p, tx, ty, vx, vy, cycles, gux, guy, turns_max):
+    """The self-pass generator's goalie tests of a course: the goalie does not control the
+    kicked ball next cycle and does not reach (tx, ty) first."""
+    return not goalie_controls_next(state, state[BX] + vx, state[BY] + vy, gux, guy) and \
+        not self_pass_goalie_first(state, p, tx, ty, cycles, turns_max)
+
+
+@kernel
+def self_passes_within(state, p, cache, out, n, bounds, prune):
+    """:func:`self_passes` counting in ``bounds`` (``B_*``) the courses that reach the goalie
+    tests; with ``prune``, leaving out the courses that cannot win (:func:`_cannot_win`)
+    before those tests, and raising the bounds by those found. A direction keeps at most
+    10 courses, so a course left out still counts toward its direction's 10 once a later
+    course of the direction is tested: its tests are run then."""
     accel_max = kick_accel_max(state, p)
     body = state[p + BODY]
     slowed = norm(state[p + PVX], state[p + PVY]) * PLAYER_DECAY
@@ -833,6 +906,7 @@ def self_passes(state, p, cache, out, n):
     max_turn = MAX_MOMENT / (1.0 + INERTIA_MOMENT * slowed)
     gux, guy = unit_deg(state[KEEPER + BODY])
     turns_max = goalie_turns_max(state)
+    skipped = np.empty(SELF_PASS_MAX_DASH + 1, np.int64)  # a direction's courses left out
     for i in range(SELF_PASS_DIRECTIONS):
         offset = normalize_deg(360.0 * i / SELF_PASS_DIRECTIONS)
         turns = 0
@@ -848,6 +922,7 @@ def self_passes(state, p, cache, out, n):
                               True, cache)
         dashes = rows - 1 - turns
         found = 0
+        left_out = 0
         step = 2
         while dashes >= SELF_PASS_MIN_DASHES and found < SELF_PASS_MAX_COURSES:
             if dashes <= 10:
@@ -860,12 +935,28 @@ def self_passes(state, p, cache, out, n):
             # each test only when the ones before it pass
             if (first <= max_speed_along(state[BVX], state[BVY], accel_max, vx / first, vy / first)
                     and norm(state[BX] + vx - cache[0, 0],
-                             state[BY] + vy - cache[0, 1]) >= KICK_COLLISION_DISTANCE
-                    and not goalie_controls_next(state, state[BX] + vx, state[BY] + vy, gux, guy)
-                    and not self_pass_goalie_first(state, p, tx, ty, cycles, turns_max)):
-                found += 1
-                n = _add(out, n, state_value(state, tx, ty), vx, vy, tx, ty, turns, dashes,
-                         DECISION_SELF_PASS)
+                             state[BY] + vy - cache[0, 1]) >= KICK_COLLISION_DISTANCE):
+                bounds[B_COURSES] += 1.0
+                if prune and _cannot_win(bounds, tx, ty):
+                    skipped[left_out] = dashes
+                    left_out += 1
+                else:
+                    for k in range(left_out):  # the direction's count as the full search has it
+                        d = skipped[k]
+                        sx, sy = cache[turns + d, 0], cache[turns + d, 1]
+                        kx, ky = kick_velocity_to(state, sx, sy, 1 + turns + d)
+                        if _self_pass_clear(state, p, sx, sy, kx, ky, 1 + turns + d, gux, guy,
+                                            turns_max):
+                            found += 1
+                    left_out = 0
+                    if found >= SELF_PASS_MAX_COURSES:
+                        break
+                    if _self_pass_clear(state, p, tx, ty, vx, vy, cycles, gux, guy, turns_max):
+                        found += 1
+                        value = state_value(state, tx, ty)
+                        _found(bounds, value)
+                        n = _add(out, n, value, vx, vy, tx, ty, turns, dashes,
+                                 DECISION_SELF_PASS)
             dashes -= step
     return n
 
@@ -877,8 +968,14 @@ def _sorted_by_goal_distance(out, start, stop):
     return start + stable_argsort(out[start:stop, C_GOAL])
 
 
-@kernel
+@kernel(inline=True)
 def chain_search(state, p, queued, qx, qy, out):
+    """:func:`chain_search_with` pruned: the attacker's chain search."""
+    return chain_search_with(state, p, queued, qx, qy, out, True)
+
+
+@kernel
+def chain_search_with(state, p, queued, qx, qy, out, prune):
     """``ActionChainGraph``'s best-first search over the chains [], [dribble] and
     [dribble, shoot] (action_chain_graph.cpp:395-534): the current state is the baseline,
     a candidate must beat the best so far strictly, the candidates come in the generators'
@@ -886,19 +983,33 @@ def chain_search(state, p, queued, qx, qy, out):
     each by their target's distance to the goal) until 500 evaluations, and a dribble whose
     end state allows a shot is extended by one ([dribble, shoot], valued as the ball in the
     goal). Returns the chosen row of ``out`` (-1: none beats the current state; -2: the
-    queued dribble)."""
+    queued dribble).
+
+    With ``prune`` the generators leave out the courses that can win neither choice before
+    their goalie tests (:func:`_cannot_win`), unless so many courses reach those tests that
+    the evaluation limit could cut them: then, and without ``prune``, every course is
+    generated. The choice is the same either way (``tests/test_attacker.py``); the rows of
+    ``out`` are not."""
     cache = np.empty((SELF_PASS_MAX_DASH + SELF_PASS_MAX_TURNS + 1, 2))
-    n_short = short_dribbles(state, p, cache, out, 0)
-    n = self_passes(state, p, cache, out, n_short)
     best = state_value(state, state[p + PX], state[p + PY])
     chosen = -1
     evaluated = 1
     queued_value = NOT_FOUND
+    top = NOT_FOUND  # depth 2's best
+    winner = -3
     if queued:
         queued_value = state_value(state, qx, qy)
         evaluated += 1
         if queued_value > best:
             best, chosen = queued_value, -2
+        if can_shoot_from(state, qx, qy):
+            top, winner = queued_value, -2
+    bounds = new_bounds(best, top)
+    n_short = short_dribbles_within(state, p, cache, out, 0, bounds, prune)
+    n = self_passes_within(state, p, cache, out, n_short, bounds, prune)
+    if prune and evaluated + bounds[B_COURSES] > CHAIN_MAX_EVALUATIONS:
+        n_short = short_dribbles(state, p, cache, out, 0)
+        n = self_passes(state, p, cache, out, n_short)
     if evaluated + n > CHAIN_MAX_EVALUATIONS:
         # the limit cuts the candidates: only the first ones in the generators' order count
         order = np.concatenate((_sorted_by_goal_distance(out, 0, n_short),
@@ -914,14 +1025,9 @@ def chain_search(state, p, queued, qx, qy, out):
         if value > best or (value == best and chosen >= 0 and _earlier(out, row, chosen, n_short)):
             best, chosen = value, row
     # depth 2: the chains pop best first; the first whose end state allows a shot wins
-    top = NOT_FOUND
-    winner = -3
-    if queued and can_shoot_from(state, qx, qy):
-        top, winner = queued_value, -2
-    shootable = SHOOT_CHANCE_BONUS + SELF_HOLDER_BONUS
     for row in range(n):
         value = out[row, C_VALUE]
-        if value >= shootable and (value > top or (value == top and winner >= 0
+        if value >= SHOOTABLE and (value > top or (value == top and winner >= 0
                                                    and _earlier(out, row, winner, n_short))):
             top, winner = value, row
     if winner != -3 and SHOOT_CHAIN_VALUE > best:
