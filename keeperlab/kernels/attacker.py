@@ -773,7 +773,7 @@ def _add(out, n, value, vx, vy, tx, ty, turns, dashes, kind):
 
 # the chain search's bounds while the generators run (float64[3]): the best value so far
 # (the current state's, the queued dribble's, the courses found), the best of those that can
-# shoot, and the courses that got as far as the goalie test
+# shoot, and a bound on how many courses the generators find without pruning
 B_BEST, B_SHOOT, B_COURSES = range(3)
 SHOOTABLE = SHOOT_CHANCE_BONUS + SELF_HOLDER_BONUS  # the least value of a state that can shoot
 
@@ -824,9 +824,9 @@ def short_dribbles(state, p, cache, out, n):
 
 @kernel
 def short_dribbles_within(state, p, cache, out, n, bounds, prune):
-    """:func:`short_dribbles` counting in ``bounds`` (``B_*``) the courses that reach the
-    goalie test; with ``prune``, leaving out the courses that cannot win
-    (:func:`_cannot_win`) before that test, and raising the bounds by those found."""
+    """:func:`short_dribbles` raising the bounds (``B_*``) by the courses found and counting
+    every trap point inside the field; with ``prune``, leaving out the courses that cannot
+    win (:func:`_cannot_win`) before their kick and goalie tests."""
     rate = kick_power_rate(state, p)
     body = state[p + BODY]
     slowed = norm(state[p + PVX], state[p + PVY]) * PLAYER_DECAY  # after the kick cycle
@@ -856,6 +856,9 @@ def short_dribbles_within(state, p, cache, out, n, bounds, prune):
             ty = cache[turns + dashes, 1] + DRIBBLE_TRAP_AHEAD * uy
             if not inside_field(tx, ty):
                 continue
+            bounds[B_COURSES] += 1.0
+            if prune and _cannot_win(bounds, tx, ty):
+                continue
             cycles = 1 + turns + dashes
             vx, vy = kick_velocity_to(state, tx, ty, cycles)
             kick = norm(vx - state[BVX], vy - state[BVY])
@@ -863,9 +866,6 @@ def short_dribbles_within(state, p, cache, out, n, bounds, prune):
                 continue
             next_gap = norm(state[BX] + vx - cache[0, 0], state[BY] + vy - cache[0, 1])
             if next_gap < KICK_COLLISION_DISTANCE:
-                continue
-            bounds[B_COURSES] += 1.0
-            if prune and _cannot_win(bounds, tx, ty):
                 continue
             if short_dribble_goalie_first(state, p, tx, ty, cycles, turns_max):
                 continue
@@ -884,20 +884,31 @@ def self_passes(state, p, cache, out, n):
 
 
 @kernel
-def _self_pass_clear(state, p, tx, ty, vx, vy, cycles, gux, guy, turns_max):
-    """The self-pass generator's goalie tests of a course: the goalie does not control the
-    kicked ball next cycle and does not reach (tx, ty) first."""
-    return not goalie_controls_next(state, state[BX] + vx, state[BY] + vy, gux, guy) and \
-        not self_pass_goalie_first(state, p, tx, ty, cycles, turns_max)
+def _self_pass_course(state, p, cache, turns, dashes, accel_max, gux, guy, turns_max):
+    """The self-pass generator's tests of the course of ``dashes`` dashes after ``turns``
+    (``cache``: :func:`self_positions`), each only when the ones before it pass: one kick
+    sends the ball there, clear of the player, the goalie does not control it next cycle
+    and does not reach the receive point first. Returns (passed, the kick's ball velocity)."""
+    tx = cache[turns + dashes, 0]
+    ty = cache[turns + dashes, 1]
+    cycles = 1 + turns + dashes
+    vx, vy = kick_velocity_to(state, tx, ty, cycles)
+    first = norm(vx, vy)
+    passed = (first <= max_speed_along(state[BVX], state[BVY], accel_max, vx / first, vy / first)
+              and norm(state[BX] + vx - cache[0, 0],
+                       state[BY] + vy - cache[0, 1]) >= KICK_COLLISION_DISTANCE
+              and not goalie_controls_next(state, state[BX] + vx, state[BY] + vy, gux, guy)
+              and not self_pass_goalie_first(state, p, tx, ty, cycles, turns_max))
+    return passed, vx, vy
 
 
 @kernel
 def self_passes_within(state, p, cache, out, n, bounds, prune):
-    """:func:`self_passes` counting in ``bounds`` (``B_*``) the courses that reach the goalie
-    tests; with ``prune``, leaving out the courses that cannot win (:func:`_cannot_win`)
-    before those tests, and raising the bounds by those found. A direction keeps at most
-    10 courses, so a course left out still counts toward its direction's 10 once a later
-    course of the direction is tested: its tests are run then."""
+    """:func:`self_passes` raising the bounds (``B_*``) by the courses found and counting
+    each direction's courses, at most the 10 it can find; with ``prune``, leaving out the
+    courses that cannot win (:func:`_cannot_win`) before their kick and goalie tests. A
+    direction stops at its 10th course found, so a course left out still counts toward
+    them once a later course of its direction is tested: its tests run then."""
     accel_max = kick_accel_max(state, p)
     body = state[p + BODY]
     slowed = norm(state[p + PVX], state[p + PVY]) * PLAYER_DECAY
@@ -923,41 +934,34 @@ def self_passes_within(state, p, cache, out, n, bounds, prune):
         dashes = rows - 1 - turns
         found = 0
         left_out = 0
+        courses = 0
         step = 2
         while dashes >= SELF_PASS_MIN_DASHES and found < SELF_PASS_MAX_COURSES:
             if dashes <= 10:
                 step = 1
+            courses += 1
             tx = cache[turns + dashes, 0]
             ty = cache[turns + dashes, 1]
-            cycles = 1 + turns + dashes
-            vx, vy = kick_velocity_to(state, tx, ty, cycles)
-            first = norm(vx, vy)
-            # each test only when the ones before it pass
-            if (first <= max_speed_along(state[BVX], state[BVY], accel_max, vx / first, vy / first)
-                    and norm(state[BX] + vx - cache[0, 0],
-                             state[BY] + vy - cache[0, 1]) >= KICK_COLLISION_DISTANCE):
-                bounds[B_COURSES] += 1.0
-                if prune and _cannot_win(bounds, tx, ty):
-                    skipped[left_out] = dashes
-                    left_out += 1
-                else:
-                    for k in range(left_out):  # the direction's count as the full search has it
-                        d = skipped[k]
-                        sx, sy = cache[turns + d, 0], cache[turns + d, 1]
-                        kx, ky = kick_velocity_to(state, sx, sy, 1 + turns + d)
-                        if _self_pass_clear(state, p, sx, sy, kx, ky, 1 + turns + d, gux, guy,
-                                            turns_max):
-                            found += 1
-                    left_out = 0
-                    if found >= SELF_PASS_MAX_COURSES:
-                        break
-                    if _self_pass_clear(state, p, tx, ty, vx, vy, cycles, gux, guy, turns_max):
+            if prune and _cannot_win(bounds, tx, ty):
+                skipped[left_out] = dashes
+                left_out += 1
+            else:
+                for k in range(left_out):  # the direction's count as the full search has it
+                    if _self_pass_course(state, p, cache, turns, skipped[k], accel_max, gux, guy,
+                                         turns_max)[0]:
                         found += 1
-                        value = state_value(state, tx, ty)
-                        _found(bounds, value)
-                        n = _add(out, n, value, vx, vy, tx, ty, turns, dashes,
-                                 DECISION_SELF_PASS)
+                left_out = 0
+                if found >= SELF_PASS_MAX_COURSES:
+                    break
+                passed, vx, vy = _self_pass_course(state, p, cache, turns, dashes, accel_max,
+                                                   gux, guy, turns_max)
+                if passed:
+                    found += 1
+                    value = state_value(state, tx, ty)
+                    _found(bounds, value)
+                    n = _add(out, n, value, vx, vy, tx, ty, turns, dashes, DECISION_SELF_PASS)
             dashes -= step
+        bounds[B_COURSES] += min(courses, SELF_PASS_MAX_COURSES)  # the full search finds <= 10
     return n
 
 
@@ -986,9 +990,9 @@ def chain_search_with(state, p, queued, qx, qy, out, prune):
     queued dribble).
 
     With ``prune`` the generators leave out the courses that can win neither choice before
-    their goalie tests (:func:`_cannot_win`), unless so many courses reach those tests that
-    the evaluation limit could cut them: then, and without ``prune``, every course is
-    generated. The choice is the same either way (``tests/test_attacker.py``); the rows of
+    their tests (:func:`_cannot_win`), unless the bound on the courses they find without
+    pruning lets the evaluation limit cut them: then, and without ``prune``, every course
+    is generated. The choice is the same either way (``tests/test_attacker.py``); the rows of
     ``out`` are not."""
     cache = np.empty((SELF_PASS_MAX_DASH + SELF_PASS_MAX_TURNS + 1, 2))
     best = state_value(state, state[p + PX], state[p + PY])
