@@ -224,12 +224,6 @@ def kick_accel_max(state, p):
 
 
 @kernel
-def one_kick_max_speed(state, p, angle):
-    ux, uy = unit_deg(angle)
-    return max_speed_along(state[BVX], state[BVY], kick_accel_max(state, p), ux, uy)
-
-
-@kernel
 def kick_to_velocity(state, p, vx, vy, command):
     """The kick that changes the ball velocity to (vx, vy), clipped at full power."""
     rate = kick_power_rate(state, p)
@@ -422,6 +416,7 @@ def best_shot_from(state, p, one_step_speed):
     left_out = goalie_left_out_of_shots(state)
     seen_dir = 0.0 if left_out else goalie_seen_direction(state, p)
     ys = shoot_targets_y(state)
+    accel_max = kick_accel_max(state, p)  # the one-kick speed's, the same for every target
     lengths = np.empty(SHOOT_TARGETS)
     angles = np.empty(SHOOT_TARGETS)
     bounds = np.empty(SHOOT_TARGETS)
@@ -452,12 +447,14 @@ def best_shot_from(state, p, one_step_speed):
         if bounds[i] < best:
             break  # no later target can beat it (they are visited by their bound)
         ty, length, angle = ys[i], lengths[i], angles[i]
-        one = one_kick_max_speed(state, p, angle) if one_step_speed < 0.0 else one_step_speed
+        ux, uy = unit_deg(angle)
+        one = one_step_speed
+        if one_step_speed < 0.0:
+            one = max_speed_along(state[BVX], state[BVY], accel_max, ux, uy)
         speed = max((length + 5.0) * (1.0 - BALL_DECAY), one, SHOOT_MIN_SPEED)
         speed = min(speed, BALL_SPEED_MAX)
         rate_never, rate_maybe, y_rate = rates[i, 0], rates[i, 1], rates[i, 2]
         ignored = left_out or abs(normalize_deg(angle - seen_dir)) > 90.0
-        ux, uy = unit_deg(angle)
         # the most a course of this target scores without the one-kick bonus, in the score's
         # own arithmetic: past the one-kick speed no faster course can beat a better best
         late_bound = max((1.0 + 100.0 + 100.0) * (rate_never * y_rate),
