@@ -880,7 +880,7 @@ def self_passes(state, p, cache, out, n):
     return self_passes_within(state, p, cache, out, n, new_bounds(NOT_FOUND, NOT_FOUND), False)
 
 
-@kernel
+@kernel(inline=True)
 def _self_pass_course(state, p, cache, turns, dashes, accel_max, gux, guy, turns_max):
     """The self-pass generator's tests of the course of ``dashes`` dashes after ``turns``
     (``cache``: :func:`self_positions`), each only when the ones before it pass: one kick
