@@ -222,6 +222,26 @@ def test_a_sequence_is_scored_by_its_last_kicks_power_and_its_first_kicks_miss_r
     assert kt._score(2.7, 2.7, 2.67, 2, 95.0, 0.0, False) == pytest.approx(base - 27.5 - 75.0)
 
 
+def test_a_three_kick_sequence_sure_to_fall_short_scores_no_more_than_its_bound():
+    # plan_kicks leaves out a sequence whose last kick cannot reach the speed and whose
+    # bound does not beat the best: the last kick gives at most |v| + its acceleration, and
+    # a short sequence scores at most the shortfall term at that speed
+    rng = np.random.default_rng(4)
+    for _ in range(20000):
+        vx, vy, accel = rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5), rng.uniform(0.0, 2.7)
+        ux, uy = att.unit_deg(rng.uniform(-180.0, 180.0))
+        reach = math.hypot(vx, vy) + accel + kt.REACH_MARGIN
+        first = rng.uniform(0.5, 3.0)
+        speed = min(kt.max_speed_along(vx, vy, accel, ux, uy), first)
+        assert speed <= reach
+        if reach < first - 1e-9:
+            penalty = rng.choice([0.0, 500.0, 600.0, 1100.0])
+            for power in (0.0, rng.uniform(0.0, 100.0), 100.0):
+                for miss in (False, True):
+                    score = kt._score(speed, first, 0.99 * first, 3, power, penalty, miss)
+                    assert score <= kt._short_bound(reach, first, penalty)
+
+
 def test_a_hard_first_kick_to_the_outer_ring_may_miss():
     # outer ring 0.875 m: 1.085 - 0.875 - 0.05 = 0.16 m of room for the noise
     outer, inner = kt.N_STATES - 1, 0

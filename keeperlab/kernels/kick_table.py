@@ -55,6 +55,7 @@ TACKLE_RATE_LIMIT = 0.7  # TACKLABLE above this tackle success
 INTERFERE_BUFFER = 0.15  # m beyond the control radius: KICKABLE
 KICK_MISS_BUFFER = 0.05  # m inside the kickable area the first kick's noise must stay
 KICK_MISS_PENALTY = 30.0
+REACH_MARGIN = 1e-9  # m/cycle above the rounding of a kick's largest speed (about 1e-15)
 
 # (distance from the kicker, angle off its body) of each sub-target
 _DISTANCES = np.concatenate([np.full(n, PLAYER_SIZE + m * KICKABLE_MARGIN + BALL_SIZE)
@@ -152,6 +153,15 @@ def _three_kick_bound(penalty):
 
 
 @kernel
+def _short_bound(reach, first_speed, penalty):
+    """The highest score a three-kick sequence with this interference penalty can get when
+    its last kick gives the ball at most ``reach`` m/cycle, less than ``first_speed``:
+    :func:`_score`'s shortfall term at that speed and none of its other (non-negative)
+    deductions, in the same order (rounding is monotone)."""
+    return ((1000.0 - penalty) + (-10000.0 - (first_speed - reach) * 1.0e5)) - 200.0
+
+
+@kernel
 def _noise_rates(state, p):
     """The first kick's noise terms that do not depend on it (kick_table.cpp:1402-1413): the
     kicker's movement noise and rcssserver's kick-noise position and speed rates for the ball
@@ -230,6 +240,11 @@ def plan_kicks(state, p, tx, ty, first_speed, allowed, max_kicks):
             if a2 > rate1 or norm(v2x, v2y) > BALL_SPEED_MAX:
                 continue
             in2x, in2y = v2x * BALL_DECAY, v2y * BALL_DECAY
+            # the last kick adds at most rate2 to the ball's speed: a sequence sure to fall
+            # short that cannot beat the best is not planned to the end
+            reach = norm(in2x, in2y) + rate2 + REACH_MARGIN
+            if reach < first_speed - 1e-9 and _short_bound(reach, first_speed, pen1 + pen2) <= best:
+                continue
             speed, p3, _, _ = _last_kick(in2x, in2y, rate2, x2, y2, tx, ty, first_speed)
             score = _score(speed, first_speed, allowed, 3, p3, pen1 + pen2, miss)
             if score > best:
