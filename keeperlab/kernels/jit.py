@@ -91,11 +91,12 @@ def kernel(function=None, *, inline=False):
     """``numba.njit(function)`` compiled per argument type (:class:`_Kernel`) and cached in
     :data:`CACHE_DIR`; ``function`` itself under ``NUMBA_DISABLE_JIT``.
 
-    ``@kernel(inline=True)`` marks a wrapper whose body numba copies into each kernel that
+    ``@kernel(inline=True)`` marks a kernel whose body numba copies into each kernel that
     calls it (``njit(inline="always")``), so that it is no library of its own: every
     library is optimised and turned into machine code with its whole call tree, so a wrapper
-    around the cycle costs a compile of the whole cycle (``benchmarks/README.md``). Called
-    from Python, it compiles as any kernel."""
+    around the cycle costs a compile of the whole cycle (``benchmarks/README.md``); and a
+    small helper called from a hot loop is no call LLVM may keep. Called from Python, it
+    compiles as any kernel."""
     if function is None:
         return lambda f: kernel(f, inline=inline)
     if numba.config.DISABLE_JIT:
