@@ -370,8 +370,8 @@ def _is_subset(rows, of):
 
 
 def _generated(state, prune):
-    """(rows found, courses that reached the goalie tests) of both generators, the bounds
-    starting from the current state's value."""
+    """(rows found, the bound on the courses found without pruning) of both generators, the
+    bounds starting from the current state's value."""
     cache = np.empty((att.SELF_PASS_MAX_DASH + att.SELF_PASS_MAX_TURNS + 1, 2))
     out = np.empty((att.MAX_CANDIDATES, 9))
     bounds = att.new_bounds(att.state_value(state, state[A + S.PX], state[A + S.PY]),
@@ -382,7 +382,7 @@ def _generated(state, prune):
 
 
 def test_the_pruned_chain_search_chooses_as_the_full_one(kickable_states):
-    # the courses left out before their goalie tests could win neither choice; the queued
+    # the courses left out before their tests could win neither choice; the queued
     # dribble of an intention, ahead or near the goal, raises the bounds from the start
     assert len(kickable_states) > 200
     pruned = 0
@@ -417,9 +417,10 @@ def test_a_self_pass_left_out_still_counts_toward_its_directions_ten():
 
 @pytest.mark.parametrize("keeper", [(0.0, 30.0, 0.0), (52.0, 0.0, 180.0)])
 def test_the_chain_search_generates_every_course_where_the_evaluation_limit_may_cut(keeper):
-    # unopposed at x = 41 all 60 self-pass directions are open: more courses reach the
-    # goalie tests than the 500 evaluations, and with the goalie far more pass them (the
-    # limit cuts the candidates in the generators' order), with it on its line fewer
+    # unopposed at x = 41 all 60 self-pass directions are open: the generators' bound on
+    # their courses exceeds the 500 evaluations; with the goalie far that many pass their
+    # tests (the limit cuts the candidates in the generators' order), with it on its line
+    # fewer
     state = make_state(ball=(41.5, 0.0), attacker=(41.0, 0.0, 0.0), keeper=keeper)
     n, courses = _generated(state, False)
     assert courses + 1 > att.CHAIN_MAX_EVALUATIONS
