@@ -810,7 +810,7 @@ def _found(bounds, value):
         bounds[B_SHOOT] = max(bounds[B_SHOOT], value)
 
 
-@kernel
+@kernel(inline=True)
 def short_dribbles(state, p, cache, out, n):
     """``ShortDribbleGenerator::createCourses``: one kick to a trap point 0.525 m ahead of
     the player after its turns (at most 2) and 4, 3 or 2 dashes, in 16 directions off the
@@ -872,7 +872,7 @@ def short_dribbles_within(state, p, cache, out, n, bounds, prune):
     return n
 
 
-@kernel
+@kernel(inline=True)
 def self_passes(state, p, cache, out, n):
     """``SelfPassGenerator::createCourses``: the ball kicked ahead to where the player will
     be after 5..max_dash dashes (at most one turn, 60 directions, at most 10 courses each);
@@ -1009,8 +1009,9 @@ def chain_search_with(state, p, queued, qx, qy, out, prune):
     n_short = short_dribbles_within(state, p, cache, out, 0, bounds, prune)
     n = self_passes_within(state, p, cache, out, n_short, bounds, prune)
     if prune and evaluated + bounds[B_COURSES] > CHAIN_MAX_EVALUATIONS:
-        n_short = short_dribbles(state, p, cache, out, 0)
-        n = self_passes(state, p, cache, out, n_short)
+        bounds = new_bounds(NOT_FOUND, NOT_FOUND)
+        n_short = short_dribbles_within(state, p, cache, out, 0, bounds, False)
+        n = self_passes_within(state, p, cache, out, n_short, bounds, False)
     if evaluated + n > CHAIN_MAX_EVALUATIONS:
         # the limit cuts the candidates: only the first ones in the generators' order count
         order = np.concatenate((_sorted_by_goal_distance(out, 0, n_short),
