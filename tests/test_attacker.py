@@ -356,10 +356,15 @@ def _same_choice(state, queued=False, qx=0.0, qy=0.0):
     return np.array_equal(course, full_course)
 
 
+def _buffers():
+    """The generators' work buffers: the player's positions and the candidate rows."""
+    return (np.empty((att.SELF_PASS_MAX_DASH + att.SELF_PASS_MAX_TURNS + 1, 2)),
+            np.empty((att.MAX_CANDIDATES, 9)))
+
+
 def _self_pass_rows(state, best, prune):
     """The self-pass generator's rows, its bounds starting from ``best``."""
-    cache = np.empty((att.SELF_PASS_MAX_DASH + att.SELF_PASS_MAX_TURNS + 1, 2))
-    out = np.empty((att.MAX_CANDIDATES, 9))
+    cache, out = _buffers()
     n = att.self_passes_within(state, A, cache, out, 0, att.new_bounds(best, att.NOT_FOUND),
                                prune)
     return out[:n].copy()
@@ -372,8 +377,7 @@ def _is_subset(rows, of):
 def _generated(state, prune):
     """(rows found, the bound on the courses found without pruning) of both generators, the
     bounds starting from the current state's value."""
-    cache = np.empty((att.SELF_PASS_MAX_DASH + att.SELF_PASS_MAX_TURNS + 1, 2))
-    out = np.empty((att.MAX_CANDIDATES, 9))
+    cache, out = _buffers()
     bounds = att.new_bounds(att.state_value(state, state[A + S.PX], state[A + S.PY]),
                             att.NOT_FOUND)
     n = att.short_dribbles_within(state, A, cache, out, 0, bounds, prune)
@@ -426,8 +430,7 @@ def test_the_chain_search_generates_every_course_where_the_evaluation_limit_may_
     assert courses + 1 > att.CHAIN_MAX_EVALUATIONS
     assert (n + 1 > att.CHAIN_MAX_EVALUATIONS) == (keeper[0] == 0.0)
     # the candidates the limit reads are the full search's, in its order
-    cache = np.empty((att.SELF_PASS_MAX_DASH + att.SELF_PASS_MAX_TURNS + 1, 2))
-    full = np.empty((att.MAX_CANDIDATES, 9))
+    cache, full = _buffers()
     att.self_passes(state, A, cache, full, att.short_dribbles(state, A, cache, full, 0))
     out = np.empty((att.MAX_CANDIDATES, 9))
     att.chain_search(state.copy(), A, False, 0.0, 0.0, out)

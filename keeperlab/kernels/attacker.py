@@ -739,12 +739,18 @@ def can_shoot_from(state, x, y):
     return lo <= -clear or hi >= clear
 
 
+@kernel(inline=True)
+def place_value(x, y):
+    """:func:`state_value`'s terms of the place alone: x + max(0, 40 - distance to the goal)."""
+    return x + max(0.0, GOAL_VALUE_RADIUS - norm(PITCH_HALF_LENGTH - x, y))
+
+
 @kernel
 def state_value(state, x, y):
     """``SampleFieldEvaluator`` of the attacker holding the ball at (x, y): ball x +
     max(0, 40 - distance to the goal) + 10^6 if it can shoot from there + 5 x 10^5 for the
     holder being the player itself (sample_field_evaluator.cpp:100-214)."""
-    value = x + max(0.0, GOAL_VALUE_RADIUS - norm(PITCH_HALF_LENGTH - x, y))
+    value = place_value(x, y)
     if can_shoot_from(state, x, y):
         value += SHOOT_CHANCE_BONUS
     return value + SELF_HOLDER_BONUS
@@ -793,7 +799,7 @@ def _cannot_win(bounds, x, y):
     and with it below both, or the place is too far from the goal to shoot from
     (:func:`can_shoot_from`'s first test). Strictly below: a tie goes to the generators'
     order. The values are :func:`state_value`'s sums, term by term."""
-    base = x + max(0.0, GOAL_VALUE_RADIUS - norm(PITCH_HALF_LENGTH - x, y))
+    base = place_value(x, y)
     if base + SELF_HOLDER_BONUS >= bounds[B_BEST]:
         return False
     shot = (base + SHOOT_CHANCE_BONUS) + SELF_HOLDER_BONUS
