@@ -175,6 +175,70 @@ def test_the_goalie_check_counts_the_cycles_since_the_attacker_saw_it():
     assert added > 0
 
 
+def _no_turn_cases(rng, n):
+    """Random targets for the goalie's turn prediction, a third of them placed within 1e-7
+    deg of the 15 deg margin or of asin(threshold / distance), off the body or off its back."""
+    for i in range(n):
+        body, speed = rng.uniform(-180.0, 180.0), rng.choice([0.0, rng.uniform(0.0, 1.0)])
+        thr = rng.choice([att.KICKABLE_AREA, att.CATCHABLE_REACH]) + 0.1
+        distance = rng.choice([rng.uniform(0.5, 30.0), rng.uniform(0.5, 6.0)])
+        seen = distance + rng.choice([0.0, rng.uniform(0.0, 0.6)])  # the noise taken off
+        angle = rng.uniform(-180.0, 180.0)
+        near = i % 3 == 0
+        if near:
+            margin = 15.0 if thr >= distance else max(
+                15.0, math.degrees(math.asin(min(1.0, thr / distance))))
+            angle = rng.choice([1.0, -1.0]) * (margin + rng.uniform(-1e-7, 1e-7)) + \
+                rng.choice([0.0, 180.0])
+        dx, dy = att.unit_deg(body + angle)
+        yield near, body, speed, thr, distance, seen * dx, seen * dy
+
+
+def test_the_no_turn_verdict_agrees_with_the_turn_prediction():
+    # _no_turn_verdict decides "no turn" / "some turn" without the angle; where it says
+    # either, librcsc's prediction agrees, and it leaves open only cases near the margin
+    rng = np.random.default_rng(11)
+    open_cases = 0
+    for near, body, speed, thr, distance, dx, dy in _no_turn_cases(rng, 30000):
+        turns = att.predict_player_turn_cycle(body, speed, distance, att.direction_deg(dx, dy),
+                                              thr, True)
+        bx, by = att.unit_deg(body)
+        verdict = att._no_turn_verdict(bx, by, dx, dy, math.hypot(dx, dy), distance, thr)
+        assert verdict == -1 or verdict == (turns == 0), (body, speed, thr, distance, dx, dy)
+        assert turns <= att.max_turn_cycles(speed)
+        open_cases += verdict == -1 and not near
+    assert open_cases < 0.001 * 30000
+
+
+def test_the_goalie_test_predicts_turns_only_where_their_number_decides(kickable_states):
+    # every shoot course of the recorded states and of random ones near the goal, the goalie
+    # body seen or not, seen 0-3 cycles ago: the bounded test gives the full one's answer
+    rng = np.random.default_rng(12)
+    states = [s.copy() for s in kickable_states[::4]]
+    for _ in range(300):
+        bx, by = rng.uniform(25.0, 48.0), rng.uniform(-15.0, 15.0)
+        state = make_state(ball=(bx, by), attacker=(bx - 0.5, by, 0.0),
+                           keeper=(rng.uniform(42.0, 52.5), rng.uniform(-8.0, 8.0),
+                                   rng.uniform(-180.0, 180.0)),
+                           keeper_vel=(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)))
+        state[S.AK_POS_COUNT] = rng.integers(0, 4)
+        state[S.AK_BODY_COUNT] = rng.choice([0.0, 1.0, 2.0])
+        states.append(state)
+    verdicts = set()
+    for state in states:
+        bux, buy = att.unit_deg(state[S.KEEPER + S.BODY])
+        turns_max = att.goalie_turns_bound(state)
+        for ty in att.shoot_targets_y(state)[::3]:
+            length = math.hypot(52.5 - state[S.BX], ty - state[S.BY])
+            ux, uy = (52.5 - state[S.BX]) / length, (ty - state[S.BY]) / length
+            for speed in np.arange(1.5, 3.01, 0.3):
+                args = (state, A, ux, uy, speed, length, bux, buy, turns_max)
+                bounded = att.goalie_catch_with(*args, True)
+                assert bounded == att.goalie_catch_with(*args, False)
+                verdicts.add(bounded)
+    assert verdicts == {0, 1, 2}
+
+
 def test_standing_keeper_concedes_most_shots_from_inside_20_m():
     rules = TrialRules(ball_x_min=0.66, ball_x_max=0.72, ball_y_min=-0.15, ball_y_max=0.15,
                        offense_on_ball=1)

@@ -58,6 +58,8 @@ from ..constants import (
 from . import commands as cmd
 from .geometry import direction_deg, norm, normalize_deg, unit_deg
 from .intercept import (
+    BACK_DASH_DISTANCE,
+    TURN_MARGIN_MIN,
     ball_rest_position,
     ball_travel_factor,
     cycles_to_reach_distance,
@@ -283,10 +285,32 @@ def maybe_goalie_catch(state, p, angle, speed, length):
     return goalie_catch_along(state, p, ux, uy, speed, length)
 
 
-@kernel
+@kernel(inline=True)
 def goalie_catch_along(state, p, ux, uy, speed, length):
     """:func:`maybe_goalie_catch` for a shot along the unit vector (ux, uy) the goalie is not
     left out of (the shoot generator tests that once per target, not once per speed)."""
+    return goalie_catch_with(state, p, ux, uy, speed, length,
+                             *unit_deg(state[KEEPER + BODY]), goalie_turns_bound(state), True)
+
+
+@kernel
+def goalie_turns_bound(state):
+    """The most turns the shoot generator's goalie test predicts for the goalie
+    (:func:`.intercept.max_turn_cycles` at its speed)."""
+    return max_turn_cycles(norm(state[KEEPER + PVX], state[KEEPER + PVY]))
+
+
+@kernel
+def goalie_catch_with(state, p, ux, uy, speed, length, bux, buy, turns_max, bounded):
+    """:func:`goalie_catch_along` given the goalie's body as a unit vector (bux, buy) and
+    :func:`goalie_turns_bound`, which a search computes once for all its courses.
+
+    With ``bounded``, the goalie's turns are predicted (an atan2, an asin and a loop) only
+    where the verdict of the cycle needs their number: the turns are none, or at least one,
+    or at most ``turns_max``, and the steps they give rise with them, so where the fewest and
+    the most possible give the same verdict, it is the verdict (:func:`_no_turn_verdict`
+    tells none from some). Without ``bounded`` every turn count is predicted: the same
+    result, which the tests compare."""
     k = KEEPER
     gx = state[k + PX] - state[BX]
     gy = state[k + PY] - state[BY]
@@ -301,6 +325,7 @@ def goalie_catch_along(state, p, ux, uy, speed, length):
     gvy = state[k + PVY]
     gspeed = norm(gvx, gvy)
     pos_count = max(0.0, state[AK_POS_COUNT])  # cycles since the attacker saw the goalie
+    turns_known = state[AK_BODY_COUNT] <= 1.0  # else no turn is predicted
     maybe = 0
     for cycle in range(min_cycle, reach_step):
         travelled = speed * ball_travel_factor(cycle)
@@ -313,7 +338,8 @@ def goalie_catch_along(state, p, ux, uy, speed, length):
         f = player_travel_factor(cycle)
         ix = state[k + PX] + gvx * f
         iy = state[k + PY] + gvy * f
-        target_dist = norm(bx - ix, by - iy)
+        seen_dist = norm(bx - ix, by - iy)
+        target_dist = seen_dist
         if in_area:
             target_dist -= noise
         if target_dist - control - SHOOT_GOALIE_BUFFER < 0.001:
@@ -324,21 +350,72 @@ def goalie_catch_along(state, p, ux, uy, speed, length):
         n_dash = cycles_to_reach_distance(dash_dist)
         if n_dash > cycle + pos_count:
             continue
-        n_turn = 0
-        if state[AK_BODY_COUNT] <= 1.0:
-            n_turn = predict_player_turn_cycle(state[k + BODY], gspeed, target_dist,
-                                               direction_deg(bx - ix, by - iy), control + 0.1,
-                                               True)
-        n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
         if in_area:
             bonus = min(pos_count, SHOOT_GOALIE_AREA_BONUS_MAX)
         else:
             bonus = min(max(0.0, pos_count - 1.0), 1.0) - 1.0
-        if n_step <= cycle + bonus:
+        caught_by = cycle + bonus
+        maybe_by = cycle + pos_count + 1 if in_area and maybe == 0 else -1.0  # -1: not asked
+        fewest = most = 0
+        if turns_known:
+            verdict = -1
+            if bounded:
+                verdict = _no_turn_verdict(bux, buy, bx - ix, by - iy, seen_dist, target_dist,
+                                           control + 0.1)
+            if verdict != 1:
+                fewest, most = (1 if verdict == 0 else 0), turns_max
+                low, high = _turn_steps(n_dash, fewest), _turn_steps(n_dash, most)
+                if verdict < 0 or (low <= caught_by) != (high <= caught_by) or \
+                        (low <= maybe_by) != (high <= maybe_by):
+                    fewest = most = predict_player_turn_cycle(
+                        state[k + BODY], gspeed, target_dist, direction_deg(bx - ix, by - iy),
+                        control + 0.1, True)
+        n_step = _turn_steps(n_dash, most)
+        if n_step <= caught_by:
             return 2
-        if in_area and n_step <= cycle + pos_count + 1:
+        if n_step <= maybe_by:
             maybe = 1
     return maybe
+
+
+@kernel
+def _turn_steps(n_dash, n_turn):
+    """The goalie's steps to the ball: its dashes, and its turns plus one when it turns."""
+    return n_dash if n_turn == 0 else n_turn + n_dash + 1
+
+
+# a cosine this far from the margin's decides whether the angle is within it: far above the
+# rounding of a cosine from a dot product and of the source's angles (about 1e-13 deg)
+NO_TURN_COS_MARGIN = 1e-9
+TURN_MARGIN_MIN_COS = math.cos(math.radians(TURN_MARGIN_MIN))
+
+
+@kernel
+def _no_turn_verdict(bux, buy, dx, dy, seen_dist, distance, dist_thr):
+    """Whether ``predict_player_turn_cycle`` gives no turn for a player whose body is the unit
+    vector (bux, buy) and the target (dx, dy) from it, ``seen_dist`` = |(dx, dy)|, at
+    ``distance`` (its argument: the seen distance less the seeing noise) with ``dist_thr``,
+    back dash allowed: 1 surely none, 0 surely some, -1 too near the margin to say.
+
+    None when the target is within ``dist_thr``, else when the angle off the body (off its
+    back for a target within 5 m behind it) is within max(15 deg, asin(dist_thr /
+    distance)): a cosine of at least min(cos 15 deg, sqrt(1 - (dist_thr / distance)^2))."""
+    if dist_thr >= distance:
+        return 1
+    if seen_dist < 1e-6:
+        return -1  # the direction of a near-zero vector: the source's atan2 decides
+    cos_margin = TURN_MARGIN_MIN_COS
+    ratio = dist_thr / distance
+    if ratio > 0.25:  # asin(ratio) may exceed 15 deg (sin 15 deg = 0.2588)
+        cos_margin = min(cos_margin, math.sqrt(1.0 - ratio * ratio))
+    cos_angle = (dx * bux + dy * buy) / seen_dist
+    if distance < BACK_DASH_DISTANCE:
+        cos_angle = abs(cos_angle)  # facing it, or turning the back to it
+    if cos_angle > cos_margin + NO_TURN_COS_MARGIN:
+        return 1
+    if cos_angle < cos_margin - NO_TURN_COS_MARGIN:
+        return 0
+    return -1
 
 
 @kernel
@@ -417,6 +494,8 @@ def best_shot_from(state, p, one_step_speed):
     seen_dir = 0.0 if left_out else goalie_seen_direction(state, p)
     ys = shoot_targets_y(state)
     accel_max = kick_accel_max(state, p)  # the one-kick speed's, the same for every target
+    bux, buy = unit_deg(state[k + BODY])  # the goalie test's, the same for every course
+    turns_max = goalie_turns_bound(state)
     lengths = np.empty(SHOOT_TARGETS)
     angles = np.empty(SHOOT_TARGETS)
     bounds = np.empty(SHOOT_TARGETS)
@@ -462,7 +541,8 @@ def best_shot_from(state, p, one_step_speed):
         while True:
             if speed > one + 0.001 and late_bound < best:
                 break
-            reach = 0 if ignored else goalie_catch_along(state, p, ux, uy, speed, length)
+            reach = 0 if ignored else goalie_catch_with(state, p, ux, uy, speed, length, bux,
+                                                         buy, turns_max, True)
             if reach < 2:
                 never = reach == 0
                 score = 1.0 + 100.0  # no field opponent in 1v1 reaches it
