@@ -10,6 +10,7 @@ from builders import make_state
 from keeperlab import Outcome, TrialRules, simulate
 from keeperlab.kernels import attacker as att
 from keeperlab.kernels import commands as cmd
+from keeperlab.kernels import intercept as ki
 from keeperlab.kernels import kick_table as kt
 from keeperlab.kernels import state as S
 from keeperlab.kernels import trial as ktrial
@@ -175,39 +176,57 @@ def test_the_goalie_check_counts_the_cycles_since_the_attacker_saw_it():
     assert added > 0
 
 
-def _no_turn_cases(rng, n):
-    """Random targets for the goalie's turn prediction, a third of them placed within 1e-7
-    deg of the 15 deg margin or of asin(threshold / distance), off the body or off its back."""
+def _no_turn_cases(rng, n, least):
+    """Random targets for a turn prediction whose least margin is ``least`` deg, a third of
+    them within 1e-7 deg of that margin or of asin(threshold / distance), off the body or
+    off its back."""
     for i in range(n):
         body, speed = rng.uniform(-180.0, 180.0), rng.choice([0.0, rng.uniform(0.0, 1.0)])
-        thr = rng.choice([att.KICKABLE_AREA, att.CATCHABLE_REACH]) + 0.1
+        thr = rng.choice([att.KICKABLE_AREA, att.CATCHABLE_REACH]) + rng.choice([0.0, 0.1])
         distance = rng.choice([rng.uniform(0.5, 30.0), rng.uniform(0.5, 6.0)])
         seen = distance + rng.choice([0.0, rng.uniform(0.0, 0.6)])  # the noise taken off
         angle = rng.uniform(-180.0, 180.0)
         near = i % 3 == 0
         if near:
-            margin = 15.0 if thr >= distance else max(
-                15.0, math.degrees(math.asin(min(1.0, thr / distance))))
+            margin = least if thr >= distance else max(
+                least, math.degrees(math.asin(min(1.0, thr / distance))))
             angle = rng.choice([1.0, -1.0]) * (margin + rng.uniform(-1e-7, 1e-7)) + \
                 rng.choice([0.0, 180.0])
         dx, dy = att.unit_deg(body + angle)
         yield near, body, speed, thr, distance, seen * dx, seen * dy
 
 
-def test_the_no_turn_verdict_agrees_with_the_turn_prediction():
-    # _no_turn_verdict decides "no turn" / "some turn" without the angle; where it says
-    # either, librcsc's prediction agrees, and it leaves open only cases near the margin
+def _player_intercept_turns(body, dx, dy, control):
+    """PlayerIntercept::predictTurnCycle's angles as the source computes them: one turn when
+    the target is more than max(12 deg, asin(control / d)) off the body (off the back within
+    5 m)."""
+    d = math.hypot(dx, dy)
+    angle = abs(att.normalize_deg(att.direction_deg(dx, dy) - body))
+    if d < 5.0 and angle > 90.0:
+        angle = 180.0 - angle
+    margin = 180.0 if control >= d else math.degrees(math.asin(control / d))
+    return int(angle > max(12.0, margin))
+
+
+def test_the_no_turn_verdicts_agree_with_the_turn_predictions():
+    # no_turn_verdict decides "no turn" / "some turn" from cosines; where it says either,
+    # the angles of librcsc's predictions agree, and it leaves open only cases near the margin
     rng = np.random.default_rng(11)
     open_cases = 0
-    for near, body, speed, thr, distance, dx, dy in _no_turn_cases(rng, 30000):
+    for near, body, speed, thr, distance, dx, dy in _no_turn_cases(rng, 20000, 15.0):
         turns = att.predict_player_turn_cycle(body, speed, distance, att.direction_deg(dx, dy),
                                               thr, True)
         bx, by = att.unit_deg(body)
-        verdict = att._no_turn_verdict(bx, by, dx, dy, math.hypot(dx, dy), distance, thr)
+        verdict = ki.no_turn_verdict(bx, by, dx, dy, math.hypot(dx, dy), distance, thr,
+                                     ki.TURN_MARGIN_MIN_COS)
         assert verdict == -1 or verdict == (turns == 0), (body, speed, thr, distance, dx, dy)
         assert turns <= att.max_turn_cycles(speed)
         open_cases += verdict == -1 and not near
-    assert open_cases < 0.001 * 30000
+    assert open_cases < 0.001 * 20000
+    for _, body, _, control, _, dx, dy in _no_turn_cases(rng, 20000, 12.0):
+        bx, by = att.unit_deg(body)
+        assert ki._opponent_turns(0.0, 0.0, 0.0, 0.0, body, bx, by, 3, control, dx, dy) == \
+            _player_intercept_turns(body, dx, dy, control), (body, control, dx, dy)
 
 
 def test_the_goalie_test_predicts_turns_only_where_their_number_decides(kickable_states):

@@ -58,12 +58,12 @@ from ..constants import (
 from . import commands as cmd
 from .geometry import direction_deg, norm, normalize_deg, unit_deg
 from .intercept import (
-    BACK_DASH_DISTANCE,
-    TURN_MARGIN_MIN,
+    TURN_MARGIN_MIN_COS,
     ball_rest_position,
     ball_travel_factor,
     cycles_to_reach_distance,
     max_turn_cycles,
+    no_turn_verdict,
     player_travel_factor,
     predict_player_turn_cycle,
     self_kickable,
@@ -360,8 +360,8 @@ def goalie_catch_with(state, p, ux, uy, speed, length, bux, buy, turns_max, boun
         if turns_known:
             verdict = -1
             if bounded:
-                verdict = _no_turn_verdict(bux, buy, bx - ix, by - iy, seen_dist, target_dist,
-                                           control + 0.1)
+                verdict = no_turn_verdict(bux, buy, bx - ix, by - iy, seen_dist, target_dist,
+                                          control + 0.1, TURN_MARGIN_MIN_COS)
             if verdict != 1:
                 fewest, most = (1 if verdict == 0 else 0), turns_max
                 low, high = _turn_steps(n_dash, fewest), _turn_steps(n_dash, most)
@@ -382,40 +382,6 @@ def goalie_catch_with(state, p, ux, uy, speed, length, bux, buy, turns_max, boun
 def _turn_steps(n_dash, n_turn):
     """The goalie's steps to the ball: its dashes, and its turns plus one when it turns."""
     return n_dash if n_turn == 0 else n_turn + n_dash + 1
-
-
-# a cosine this far from the margin's decides whether the angle is within it: far above the
-# rounding of a cosine from a dot product and of the source's angles (about 1e-13 deg)
-NO_TURN_COS_MARGIN = 1e-9
-TURN_MARGIN_MIN_COS = math.cos(math.radians(TURN_MARGIN_MIN))
-
-
-@kernel
-def _no_turn_verdict(bux, buy, dx, dy, seen_dist, distance, dist_thr):
-    """Whether ``predict_player_turn_cycle`` gives no turn for a player whose body is the unit
-    vector (bux, buy) and the target (dx, dy) from it, ``seen_dist`` = |(dx, dy)|, at
-    ``distance`` (its argument: the seen distance less the seeing noise) with ``dist_thr``,
-    back dash allowed: 1 surely none, 0 surely some, -1 too near the margin to say.
-
-    None when the target is within ``dist_thr``, else when the angle off the body (off its
-    back for a target within 5 m behind it) is within max(15 deg, asin(dist_thr /
-    distance)): a cosine of at least min(cos 15 deg, sqrt(1 - (dist_thr / distance)^2))."""
-    if dist_thr >= distance:
-        return 1
-    if seen_dist < 1e-6:
-        return -1  # the direction of a near-zero vector: the source's atan2 decides
-    cos_margin = TURN_MARGIN_MIN_COS
-    ratio = dist_thr / distance
-    if ratio > 0.25:  # asin(ratio) may exceed 15 deg (sin 15 deg = 0.2588)
-        cos_margin = min(cos_margin, math.sqrt(1.0 - ratio * ratio))
-    cos_angle = (dx * bux + dy * buy) / seen_dist
-    if distance < BACK_DASH_DISTANCE:
-        cos_angle = abs(cos_angle)  # facing it, or turning the back to it
-    if cos_angle > cos_margin + NO_TURN_COS_MARGIN:
-        return 1
-    if cos_angle < cos_margin - NO_TURN_COS_MARGIN:
-        return 0
-    return -1
 
 
 @kernel

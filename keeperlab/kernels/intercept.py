@@ -185,6 +185,41 @@ def predict_player_turn_cycle(body, speed, distance, target_angle, dist_thr, bac
     return turns_within(angle, margin, speed)
 
 
+# a cosine this far from a margin's decides whether an angle is within it: far above the
+# rounding of a cosine from a dot product and of the source's angles (about 1e-13 deg)
+NO_TURN_COS_MARGIN = 1e-9
+TURN_MARGIN_MIN_COS = math.cos(math.radians(TURN_MARGIN_MIN))
+
+
+@kernel
+def no_turn_verdict(bux, buy, dx, dy, seen_dist, distance, dist_thr, least_cos):
+    """Whether a turn prediction with a back dash (:func:`predict_player_turn_cycle`,
+    PlayerIntercept's) gives no turn, from cosines instead of angles: 1 surely none, 0 surely
+    some, -1 too near the margin to say. (bux, buy): the body's unit vector; (dx, dy): the
+    target from the player, ``seen_dist`` = |(dx, dy)|; ``distance``: the prediction's
+    distance argument (``seen_dist``, or less for a seeing noise); ``least_cos``: the cosine
+    of the least margin (15 deg, 12 for PlayerIntercept).
+
+    No turn when the target is within ``dist_thr``, else when its angle off the body (off the
+    back for a target within 5 m and more than 90 deg off) is within max(least margin,
+    asin(dist_thr / distance)): a cosine of at least min(least_cos, sqrt(1 - (dist_thr /
+    distance)^2))."""
+    if dist_thr >= distance:
+        return 1
+    if seen_dist < 1e-6:
+        return -1  # the direction of a near-zero vector: the source's atan2 decides
+    ratio = dist_thr / distance
+    cos_margin = min(least_cos, math.sqrt(1.0 - ratio * ratio))
+    cos_angle = (dx * bux + dy * buy) / seen_dist
+    if distance < BACK_DASH_DISTANCE:
+        cos_angle = abs(cos_angle)  # facing it, or turning the back to it
+    if cos_angle > cos_margin + NO_TURN_COS_MARGIN:
+        return 1
+    if cos_angle < cos_margin - NO_TURN_COS_MARGIN:
+        return 0
+    return -1
+
+
 @kernel
 def turns_within(angle, margin, speed):
     """Turns until ``angle`` (deg) is within ``margin``, each rotating at most 180 / (1 + 5 v)
@@ -211,8 +246,7 @@ BALL_CACHE_CYCLES = 30  # InterceptTable::MAX_CYCLE (intercept_table.cpp:53)
 BALL_CACHE_STOP_SPEED = 0.01  # m/cycle, from the 5th cycle (intercept_table.cpp:358-364)
 BALL_CACHE_MARGIN = 5.0  # m beyond the pitch (intercept_table.cpp:334-339)
 OPPONENT_TURN_MARGIN = 12.0  # deg (player_intercept.cpp:214)
-# cos(12 deg) and a margin (1e-9, about 3e-7 deg) far above the rounding of the angles
-OPPONENT_FACING_COS = math.cos(math.radians(OPPONENT_TURN_MARGIN)) + 1e-9
+OPPONENT_TURN_MARGIN_COS = math.cos(math.radians(OPPONENT_TURN_MARGIN))
 OPPONENT_FAR_MARGIN = 0.5  # m (player_intercept.cpp:117-120)
 OPPONENT_FINAL_SHRINK = 0.03  # of the opponent's distance from the observer (:358-361)
 KICKABLE_ERROR_RATE = 0.02  # check_player_kickable's distance error rates (world_model.cpp:3567-3572)
@@ -277,10 +311,9 @@ def _opponent_turns(px, py, vx, vy, body, body_x, body_y, cycle, control, tx, ty
     f = player_travel_factor(cycle)
     dx, dy = tx - (px + vx * f), ty - (py + vy * f)
     d = norm(dx, dy)
-    along = dx * body_x + dy * body_y
-    if along > d * OPPONENT_FACING_COS or (d < BACK_DASH_DISTANCE and
-                                            along < -d * OPPONENT_FACING_COS):
-        return 0  # within 12 deg of the body (or of its back, near) by more than rounding
+    verdict = no_turn_verdict(body_x, body_y, dx, dy, d, d, control, OPPONENT_TURN_MARGIN_COS)
+    if verdict >= 0:
+        return 1 - verdict  # decided by the cosines, without the angles
     angle = abs(normalize_deg(direction_deg(dx, dy) - body))
     if d < BACK_DASH_DISTANCE and angle > 90.0:
         angle = 180.0 - angle
