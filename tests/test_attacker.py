@@ -258,6 +258,54 @@ def test_the_goalie_test_predicts_turns_only_where_their_number_decides(kickable
     assert verdicts == {0, 1, 2}
 
 
+def _self_positions_stepwise(state, ux, uy, turns, max_dashes, reserve, stop_at_edges):
+    """createSelfCache step by step, every dash's power from the stamina then."""
+    x, y = state[A + S.PX] + state[A + S.PVX], state[A + S.PY] + state[A + S.PVY]
+    vx, vy = state[A + S.PVX] * att.PLAYER_DECAY, state[A + S.PVY] * att.PLAYER_DECAY
+    stamina, rows = state[A + S.STAMINA], [(x, y)]
+    for _ in range(turns):
+        x, y = x + vx, y + vy
+        vx, vy = vx * att.PLAYER_DECAY, vy * att.PLAYER_DECAY
+        rows.append((x, y))
+    for _ in range(max_dashes):
+        if stop_at_edges and stamina < reserve:
+            break
+        power = min(att.MAX_POWER, max(0.0, stamina - reserve))
+        accel = power * att.DASH_POWER_RATE * state[A + S.EFFORT]
+        vx, vy = vx + accel * ux, vy + accel * uy
+        x, y = x + vx, y + vy
+        if stop_at_edges and (x > att.PITCH_HALF_LENGTH - att.RUN_GOAL_LINE_MARGIN or (
+                abs(y) > att.PITCH_HALF_WIDTH - att.RUN_TOUCHLINE_MARGIN and y * uy > 0.0)):
+            break
+        vx, vy = vx * att.PLAYER_DECAY, vy * att.PLAYER_DECAY
+        stamina += att.STAMINA_INC_MAX * state[A + S.RECOVERY] - power
+        rows.append((x, y))
+    return np.array(rows)
+
+
+def test_the_self_cache_dashes_at_full_power_as_long_as_stamina_allows_it():
+    # self_positions takes the first dashes' power as full without reading the stamina:
+    # bit for bit the positions of the step-by-step cache, with the stamina near the reserve
+    # plus a whole number of full dashes, and in between
+    rng = np.random.default_rng(13)
+    out = np.empty((att.SELF_PASS_MAX_DASH + att.SELF_PASS_MAX_TURNS + 1, 2))
+    for _ in range(3000):
+        state = make_state(attacker=(rng.uniform(-20.0, 50.0), rng.uniform(-33.0, 33.0), 0.0),
+                           attacker_vel=(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6)))
+        reserve = rng.choice([att.SELF_PASS_STAMINA_RESERVE, att.DRIBBLE_STAMINA_RESERVE])
+        state[A + S.STAMINA] = reserve + rng.choice(
+            [100.0 * rng.integers(0, 30) + rng.choice([0.0, 0.5, 1.0, 1.0 + 1e-9, 99.0]),
+             rng.uniform(-200.0, 3000.0)])
+        state[A + S.EFFORT] = rng.choice([1.0, rng.uniform(0.6, 1.0)])
+        state[A + S.RECOVERY] = rng.choice([1.0, rng.uniform(0.5, 1.0)])
+        ux, uy = att.unit_deg(rng.uniform(-180.0, 180.0))
+        turns, edges = rng.integers(0, att.SELF_PASS_MAX_TURNS + 1), bool(rng.integers(0, 2))
+        dashes = rng.integers(1, att.SELF_PASS_MAX_DASH + 1)
+        rows = att.self_positions(state, A, ux, uy, turns, dashes, reserve, edges, out)
+        expected = _self_positions_stepwise(state, ux, uy, turns, dashes, reserve, edges)
+        assert np.array_equal(out[:rows], expected)
+
+
 def test_standing_keeper_concedes_most_shots_from_inside_20_m():
     rules = TrialRules(ball_x_min=0.66, ball_x_max=0.72, ball_y_min=-0.15, ball_y_max=0.15,
                        offense_on_ball=1)

@@ -576,11 +576,21 @@ def self_positions(state, p, ux, uy, turns, max_dashes, reserve, stop_at_edges, 
         out[rows, 0] = x
         out[rows, 1] = y
         rows += 1
-    for _ in range(max_dashes):
-        if stop_at_edges and stamina < reserve:
-            break
-        power = min(MAX_POWER, max(0.0, stamina - reserve))
-        accel = power * DASH_POWER_RATE * state[p + EFFORT]
+    # the first dashes are surely at full power: each takes at most MAX_POWER of stamina, and
+    # before the j-th, stamina - reserve >= MAX_POWER + the 1 kept above the sums' rounding.
+    # Their power and acceleration are then the constants the general step computes, and the
+    # loop's positions no longer wait on the stamina's sums.
+    full = int(math.floor((stamina - reserve - MAX_POWER - 1.0) / MAX_POWER)) + 1
+    full_accel = MAX_POWER * DASH_POWER_RATE * state[p + EFFORT]
+    for j in range(max_dashes):
+        if j < full:
+            power = MAX_POWER
+            accel = full_accel
+        else:
+            if stop_at_edges and stamina < reserve:
+                break
+            power = min(MAX_POWER, max(0.0, stamina - reserve))
+            accel = power * DASH_POWER_RATE * state[p + EFFORT]
         vx += accel * ux
         vy += accel * uy
         x += vx
