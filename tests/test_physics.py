@@ -178,6 +178,23 @@ def test_tackle_probability():
     assert physics.tackle_success_probability(behind, A) == 0.0
 
 
+def test_the_tackle_threshold_test_agrees_with_the_probability():
+    # tackle_probability_at_least skips the probability beyond the distance its bound
+    # allows: the same answer as the probability itself, for balls around that distance
+    # (the farthest with 0.8 lie about 1.65 m away) in every direction off every body
+    rng = np.random.default_rng(14)
+    near = 0
+    for _ in range(20000):
+        d, angle = rng.uniform(1.3, 2.2), rng.uniform(-180.0, 180.0)
+        ball = (d * math.cos(math.radians(angle)), d * math.sin(math.radians(angle)))
+        state = make_state(ball=ball, attacker=(0.0, 0.0, rng.uniform(-180.0, 180.0)))
+        for probability in (0.8, rng.uniform(0.05, 0.95)):
+            expected = physics.tackle_success_probability(state, A) >= probability
+            assert physics.tackle_probability_at_least(state, A, probability) == expected
+            near += expected and d > 1.5
+    assert near > 100
+
+
 def test_collision_separates_and_reverses(rng):
     state = make_state(ball=(0.2, 0.0), ball_vel=(1.0, 0.0), attacker=(0.0, 0.0, 0.0))
     assert physics.resolve_collisions(state) == 2

@@ -28,7 +28,7 @@ from .intercept import ball_position_after, ball_rest_position
 from .intercept_table import opponent_reach, self_reach
 from .jit import kernel
 from .keeper_actions import attacker_can_kick, keeper_intercept
-from .physics import tackle_success_probability
+from .physics import tackle_probability_at_least
 from .skills import (
     GO_TO_CYCLES,
     GO_TO_DIR_THRESHOLD,
@@ -339,7 +339,7 @@ def catch_point_move(state, tx, ty, command):
 def goalie_tackle(state, command):
     """Bhv_BasicTackle(0.8): tackle forward when it succeeds with probability >= 0.8 and the
     attacker can kick the ball or the ball is heading into the goal."""
-    if tackle_success_probability(state, K) < TACKLE_MIN_PROBABILITY:
+    if not tackle_probability_at_least(state, K, TACKLE_MIN_PROBABILITY):
         return False
     heading_in = False
     if state[BVX] > 0.0:

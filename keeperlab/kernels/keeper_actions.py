@@ -23,7 +23,7 @@ from .geometry import norm
 from .intercept import player_reach_cycle
 from .intercept_table import candidates, opponent_reach, self_reach
 from .jit import kernel
-from .physics import tackle_success_probability
+from .physics import tackle_probability_at_least
 from .self_intercept import intercept_with
 from .skills import (
     GO_TO_CYCLES,
@@ -88,7 +88,7 @@ def keeper_reach_for_opponent(state):
 def try_tackle(state, p, command):
     """``Bhv_BasicTackle(0.8)``: tackle forward when the attacker can kick the ball and the
     tackle would succeed with probability >= 0.8."""
-    if attacker_can_kick(state) and tackle_success_probability(state, p) >= TACKLE_MIN_PROBABILITY:
+    if attacker_can_kick(state) and tackle_probability_at_least(state, p, TACKLE_MIN_PROBABILITY):
         set_command(command, cmd.TACKLE, 0.0, 0.0)
         return True
     return False

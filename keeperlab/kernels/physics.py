@@ -262,6 +262,26 @@ def tackle_success_probability(state, p):
     return max(0.0, 1.0 - fail)
 
 
+# The failure term (x / 2)^6 + (|y| / 1.25)^6 of a ball d m away is at least d^6 / (4 x 2^6):
+# with a = x^2 / 4 and b = y^2 / 1.25^2, a + b >= d^2 / 4 and a^3 + b^3 >= (a + b)^3 / 4.
+TACKLE_FAIL_PER_D6 = 1.0 / (4.0 * max(TACKLE_DIST, TACKLE_WIDTH) ** 6)
+if TACKLE_EXPONENT != 6.0:
+    raise ValueError("TACKLE_FAIL_PER_D6's power means are for a tackle exponent of 6")
+
+
+@kernel
+def tackle_probability_at_least(state, p, probability):
+    """Whether :func:`tackle_success_probability` is at least ``probability`` (> 0), without
+    the body's direction and the two powers where the ball's distance decides: farther than
+    the bound on the failure term allows (with a relative margin of 1e-9 over rounding)."""
+    dx = state[BX] - state[p + PX]
+    dy = state[BY] - state[p + PY]
+    d2 = dx * dx + dy * dy
+    if d2 * d2 * d2 * TACKLE_FAIL_PER_D6 > (1.0 - probability) * (1.0 + 1e-9):
+        return False
+    return tackle_success_probability(state, p) >= probability
+
+
 @kernel
 def tackle(state, p, direction, rng):
     """Tackle toward ``direction`` degrees relative to the body; the tackler freezes 10 cycles.
