@@ -210,25 +210,31 @@ def update_beliefs(state, cycle, synch, world_rng):
     see = next_see(state, synch)
     cone = SYNCH_CONE[width] if synch else AGENT_CONE[width]
     ball_d = norm(state[BX] - kx, state[BY] - ky)
-    ball_dir = direction_deg(state[BX] - kx, state[BY] - ky)
     body = state[k + BODY]
     lost = state[WM_LOST] > 0.0
+    believed_dir = 0.0
     if lost:
         # Neck_ScanField over the neck's range: one side of the body, then the other
         centre = body + (NECK_RANGE if int(cycle) % 2 == 0 else -NECK_RANGE)
         looking = True
     else:
-        # the neck points at the believed ball, as far as it turns (maxneckang)
-        off = normalize_deg(direction_deg(state[WM_BX] - kx, state[WM_BY] - ky) - body)
-        centre = body + min(max(off, -NECK_RANGE), NECK_RANGE)
         looking = state[WM_LOOKING] > 0.0 or width == WIDE
-    in_view = looking and abs(normalize_deg(ball_dir - centre)) < 0.5 * cone
+        centre = 0.0
+        if see and looking:
+            # the neck points at the believed ball, as far as it turns (maxneckang)
+            believed_dir = direction_deg(state[WM_BX] - kx, state[WM_BY] - ky)
+            centre = body + min(max(normalize_deg(believed_dir - body), -NECK_RANGE), NECK_RANGE)
+    # the cone is read only in a cycle with a see (its directions are left out otherwise)
+    ball_dir = 0.0
+    in_view = False
+    if see and looking:
+        ball_dir = direction_deg(state[BX] - kx, state[BY] - ky)
+        in_view = abs(normalize_deg(ball_dir - centre)) < 0.5 * cone
     # every visual, the 3 m all-round sense included, comes with a see message
     seen_ball = see and (in_view or ball_d <= VISIBLE_DISTANCE)
     if see and not seen_ball and looking and not lost:
         believed_d = norm(state[WM_BX] - kx, state[WM_BY] - ky)
-        believed_off = abs(normalize_deg(direction_deg(state[WM_BX] - kx, state[WM_BY] - ky)
-                                         - centre))
+        believed_off = abs(normalize_deg(believed_dir - centre))
         if believed_d <= VISIBLE_DISTANCE or believed_off < 0.5 * cone:
             state[WM_MISSES] += 1.0  # it should be there, and is not: a ghost
             if state[WM_MISSES] >= GHOST_SEES:
@@ -262,8 +268,8 @@ def update_beliefs(state, cycle, synch, world_rng):
     # the attacker: seen within 3 m, or with the ball when it stands in the cone around it
     a = ATTACKER
     att_d = norm(state[a + PX] - kx, state[a + PY] - ky)
-    att_off = abs(normalize_deg(direction_deg(state[a + PX] - kx, state[a + PY] - ky) - ball_dir))
-    if see and (att_d <= VISIBLE_DISTANCE or (in_view and (width == WIDE or att_off < 0.5 * cone))):
+    if see and (att_d <= VISIBLE_DISTANCE or (in_view and (width == WIDE or abs(normalize_deg(
+            direction_deg(state[a + PX] - kx, state[a + PY] - ky) - ball_dir)) < 0.5 * cone))):
         ax, ay = seen_position(kx, ky, state[a + PX], state[a + PY])
         if att_d < VELOCITY_NEAR:
             vx, vy = _seen_velocity(kx, ky, state[k + PVX], state[k + PVY], state[a + PX],
@@ -359,7 +365,9 @@ def attacker_sees_ball(state, see, cone_dir, half):
     a = ATTACKER
     ax, ay = state[a + PX], state[a + PY]
     true_d = norm(state[BX] - ax, state[BY] - ay)
-    true_off = abs(normalize_deg(direction_deg(state[BX] - ax, state[BY] - ay) - cone_dir))
+    true_off = 0.0  # read only in a cycle with a see
+    if see:
+        true_off = abs(normalize_deg(direction_deg(state[BX] - ax, state[BY] - ay) - cone_dir))
     if see and (true_d <= VISIBLE_DISTANCE or true_off < half):
         bx, by = seen_position(ax, ay, state[BX], state[BY])
         if true_d < VELOCITY_NEAR and true_off < half:
