@@ -240,8 +240,10 @@ def predict_keeper(state):
     if state[AK_VEL_COUNT] < VEL_VALID:
         state[AK_X] += state[AK_VX]
         state[AK_Y] += state[AK_VY]
-    for slot in (AK_POS_COUNT, AK_VEL_COUNT, AK_BODY_COUNT, AK_SEEN_COUNT):
-        state[slot] = min(COUNT_CAP, state[slot] + 1.0)
+    state[AK_POS_COUNT] = min(COUNT_CAP, state[AK_POS_COUNT] + 1.0)
+    state[AK_VEL_COUNT] = min(COUNT_CAP, state[AK_VEL_COUNT] + 1.0)
+    state[AK_BODY_COUNT] = min(COUNT_CAP, state[AK_BODY_COUNT] + 1.0)
+    state[AK_SEEN_COUNT] = min(COUNT_CAP, state[AK_SEEN_COUNT] + 1.0)
     if state[AK_POS_COUNT] >= FORGET_COUNT:
         state[AK_KNOWN] = 0.0
     for i in range(N_DIR_BINS):

@@ -331,9 +331,9 @@ def _post_contact(x, y, vx, vy, radius):
     best_t = -1.0
     best_cx = 0.0
     best_cy = 0.0
-    for sy in (-1.0, 1.0):
+    for side in range(2):  # the posts at -y and +y (a range: numba loops slower over a tuple)
         cx = GOAL_POST_X
-        cy = sy * GOAL_POST_Y
+        cy = (2.0 * side - 1.0) * GOAL_POST_Y
         fx = x - cx
         fy = y - cy
         c = fx * fx + fy * fy - radius * radius
@@ -418,9 +418,11 @@ def advance(state, rng, noise):
     """Move the ball, then the attacker, then the keeper by one cycle (``Stadium::step``)."""
     _move(state, BX, BY, BVX, BVY, BAX, BAY, BALL_ACCEL_MAX, BALL_SPEED_MAX, BALL_RAND,
           BALL_DECAY, BALL_SIZE, rng, noise)
-    for p in (ATTACKER, KEEPER):
-        _move(state, p + PX, p + PY, p + PVX, p + PVY, p + PAX, p + PAY, PLAYER_ACCEL_MAX,
-              PLAYER_SPEED_MAX, PLAYER_RAND, PLAYER_DECAY, PLAYER_SIZE, rng, noise)
+    a, k = ATTACKER, KEEPER
+    _move(state, a + PX, a + PY, a + PVX, a + PVY, a + PAX, a + PAY, PLAYER_ACCEL_MAX,
+          PLAYER_SPEED_MAX, PLAYER_RAND, PLAYER_DECAY, PLAYER_SIZE, rng, noise)
+    _move(state, k + PX, k + PY, k + PVX, k + PVY, k + PAX, k + PAY, PLAYER_ACCEL_MAX,
+          PLAYER_SPEED_MAX, PLAYER_RAND, PLAYER_DECAY, PLAYER_SIZE, rng, noise)
 
 
 @kernel

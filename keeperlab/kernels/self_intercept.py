@@ -466,7 +466,8 @@ def _more_cycles(state, p, goalie, toward_goal, out, n, start, first, first_only
         best_power = 0.0
         best_sx = 0.0
         best_sy = 0.0
-        for back in (False, True):
+        for side in range(2):  # not a loop over (False, True): numba made the search 15 % slower
+            back = side == 1
             if back:
                 if error < BACK_DASH_ANGLE:
                     continue
