@@ -289,8 +289,9 @@ def maybe_goalie_catch(state, p, angle, speed, length):
 def goalie_catch_along(state, p, ux, uy, speed, length):
     """:func:`maybe_goalie_catch` for a shot along the unit vector (ux, uy) the goalie is not
     left out of (the shoot generator tests that once per target, not once per speed)."""
-    return goalie_catch_with(state, p, ux, uy, speed, length,
-                             *unit_deg(state[KEEPER + BODY]), goalie_turns_bound(state), True)
+    bux, buy = unit_deg(state[KEEPER + BODY])
+    return goalie_catch_with(state, p, ux, uy, speed, length, bux, buy,
+                             goalie_turns_bound(state), True)
 
 
 @kernel
@@ -300,7 +301,7 @@ def goalie_turns_bound(state):
     return max_turn_cycles(norm(state[KEEPER + PVX], state[KEEPER + PVY]))
 
 
-@kernel
+@kernel(inline=True)
 def goalie_catch_with(state, p, ux, uy, speed, length, bux, buy, turns_max, bounded):
     """:func:`goalie_catch_along` given the goalie's body as a unit vector (bux, buy) and
     :func:`goalie_turns_bound`, which a search computes once for all its courses.
