@@ -302,7 +302,7 @@ def _opponent_control(goalie, x, y):
     return KICKABLE_AREA
 
 
-@kernel
+@kernel(inline=True)
 def _opponent_turns(px, py, vx, vy, body, body_x, body_y, cycle, control, tx, ty):
     """``PlayerIntercept::predictTurnCycle`` (player_intercept.cpp:185-239): at most one
     turn, needed when the target is off the body by more than max(12 deg, asin(control /
