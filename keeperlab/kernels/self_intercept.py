@@ -156,20 +156,19 @@ def _turns_needed(angle, speed, margin):
 
 
 @kernel
-def _after_dashes(state, p, turns, dashes, ux, uy, power):
-    """The player's position after ``turns`` cycles of coasting and ``dashes`` dashes of
-    ``power`` along the body's unit vector (ux, uy) (negative power dashes backward). Powers
-    are cut to keep stamina above the recovery threshold. With stamina to spare the dashes
-    are the dash table's (closed form: full power never reaches the speed cap)."""
-    x, y = state[p + PX], state[p + PY]
-    vx, vy = state[p + PVX], state[p + PVY]
-    stamina = state[p + STAMINA]
+def _after_dashes(x, y, vx, vy, stamina, effort, turns, dashes, ux, uy, power):
+    """The position of a player at (x, y) moving at (vx, vy) with ``stamina`` and ``effort``
+    after ``turns`` cycles of coasting and ``dashes`` dashes of ``power`` along the body's unit
+    vector (ux, uy) (negative power dashes backward). Powers are cut to keep stamina above the
+    recovery threshold. With stamina to spare the dashes are the dash table's (closed form:
+    full power never reaches the speed cap). (Scalars, not the state: an array argument costs
+    each call two atomic reference counts.)"""
     cost = _dash_cost(power)
     if stamina - STAMINA_SAFETY >= cost * dashes and abs(power) >= MAX_POWER:
         coast = player_travel_factor(turns)
         slowed = player_decay_power(turns)
         f = coast + slowed * player_travel_factor(dashes)
-        run = DASH_TABLE[dashes] * state[p + EFFORT] * (1.0 if power > 0.0 else -1.0)
+        run = DASH_TABLE[dashes] * effort * (1.0 if power > 0.0 else -1.0)
         return x + vx * f + run * ux, y + vy * f + run * uy
     for _ in range(turns):
         x += vx
@@ -180,7 +179,7 @@ def _after_dashes(state, p, turns, dashes, ux, uy, power):
         available = max(0.0, stamina - STAMINA_SAFETY)
         used = min(cost, available)
         signed = used if power > 0.0 else -0.5 * used
-        accel = signed * DASH_POWER_RATE * state[p + EFFORT]
+        accel = signed * DASH_POWER_RATE * effort
         vx += accel * ux
         vy += accel * uy
         speed = norm(vx, vy)
@@ -488,7 +487,8 @@ def _more_cycles(state, p, goalie, toward_goal, out, n, start, first, first_only
             # the body while dashing: as it is, or turned to face (back: turn its back to) it
             dash_body = body if turns == 0 else (target if not back else target + 180.0)
             hx, hy = (body_x, body_y) if turns == 0 else unit_deg(dash_body)
-            sx, sy = _after_dashes(state, p, turns, cycle - turns, hx, hy, power)
+            sx, sy = _after_dashes(px, py, pvx, pvy, state[p + STAMINA], state[p + EFFORT],
+                                   turns, cycle - turns, hx, hy, power)
             gap = norm(bx - sx, by - sy)
             ux, uy = (hx, hy) if not back else unit_deg(dash_body + 180.0)
             if long_step:
