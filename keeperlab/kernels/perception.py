@@ -86,10 +86,19 @@ def seen_position(viewer_x, viewer_y, x, y):
 
 
 @kernel
+def copy_state(state, out):
+    """``out[:] = state`` for two distinct arrays of one size, element by element: numba's
+    slice assignment first checks whether the two overlap, and took 55 ns for a state where
+    this loop takes 14."""
+    for i in range(state.shape[0]):
+        out[i] = state[i]
+
+
+@kernel
 def perceive(state, viewer, out):
     """Copy ``state`` into ``out`` with the ball and the other player moved to where the
     player block ``viewer`` sees them."""
-    out[:] = state
+    copy_state(state, out)
     vx = state[viewer + PX]
     vy = state[viewer + PY]
     out[BX], out[BY] = seen_position(vx, vy, state[BX], state[BY])

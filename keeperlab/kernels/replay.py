@@ -14,6 +14,7 @@ from .goalie import agent2d_goalie_command
 from .intercept_table import new_table
 from .jit import kernel
 from .keeper_actions import keeper_action_command
+from .perception import copy_state
 from .physics import advance, apply_command, resolve_collisions
 from .referee import IN_GAME, N_OUTCOMES
 from .state import (
@@ -124,7 +125,7 @@ def keeper_commands(states, behaviours, opponent_control):
             reset_beliefs(state, True)
             keeper_opponent_control(state)
             believed_state(state, seen)
-            state[:] = seen
+            copy_state(seen, state)
         if behaviours[i] == BEHAVIOUR_AGENT2D:
             agent2d_goalie_command(state, commands[i], new_table())
         else:

@@ -66,7 +66,7 @@ from .intercept import (
     KICKABLE_ERROR_RATE,
 )
 from .jit import kernel
-from .perception import quantise, seen_distance, seen_position
+from .perception import copy_state, quantise, seen_distance, seen_position
 from .state import (
     AK_KNOWN,
     AK_POS_COUNT,
@@ -292,7 +292,7 @@ def update_beliefs(state, cycle, synch, world_rng):
 @kernel
 def believed_state(state, out):
     """``state`` with the ball and the attacker where the keeper believes they are."""
-    out[:] = state
+    copy_state(state, out)
     out[BX], out[BY], out[BVX], out[BVY] = state[WM_BX], state[WM_BY], state[WM_BVX], state[WM_BVY]
     out[ATTACKER + PX], out[ATTACKER + PY] = state[WM_AX], state[WM_AY]
     out[ATTACKER + PVX], out[ATTACKER + PVY] = state[WM_AVX], state[WM_AVY]
@@ -416,7 +416,7 @@ def update_attacker_belief(state, cycle):
 @kernel
 def attacker_believed_state(state, out):
     """``state`` with the ball where the attacker believes it is."""
-    out[:] = state
+    copy_state(state, out)
     out[BX], out[BY] = state[AWM_BX], state[AWM_BY]
     out[BVX], out[BVY] = state[AWM_BVX], state[AWM_BVY]
 
