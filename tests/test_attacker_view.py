@@ -2,6 +2,8 @@
 direction bins, the belief seen, felt, predicted and forgotten, the necks' choices, and the
 default perception left as it was."""
 
+import math
+
 import numba
 import numpy as np
 import pytest
@@ -27,6 +29,13 @@ def test_direction_bins_are_librcscs():
     # truncated toward zero, not floored: -180 .. -179.5 is bin 0 too, not the last bin
     assert av.dir_index(-179.8) == 0 and av.dir_index(-180.0) == 0 and av.dir_index(180.0) == 71
     assert av.dir_index(541.0) == av.dir_index(181.0) == av.dir_index(-179.0)  # AngleDeg's turns
+
+
+def test_a_grid_directions_bin_is_its_index_less_one():
+    # clear_seen_directions steps the grid directions -180 + 5 m by their index m: the bin
+    # it marks must be dir_index's of the direction itself, for each of the 73
+    for m in range(S.N_DIR_BINS + 1):
+        assert av.grid_bin(m) == av.dir_index(-180.0 + 5.0 * m), m
 
 
 def test_a_felt_keeper_has_its_position_but_no_velocity():
@@ -83,6 +92,37 @@ def test_the_seen_directions_are_the_grid_bins_inside_the_cone():
         av.clear_seen_directions(state, -62.0, 60.0)
         counts = state[S.DIR_COUNT:S.DIR_COUNT + S.N_DIR_BINS]
         assert np.flatnonzero(counts == 0.0).tolist() == list(range(18, last + 1))
+
+
+def _cleared_stepwise(state, face, width):
+    """updateDirCount's loop with its AngleDeg stepped and each bin from dir_index."""
+    from keeperlab.kernels.geometry import rcsc_is_left_of, rcsc_normalize_deg
+    sensed = np.rint(math.hypot(state[A + S.PVX], state[A + S.PVY]) / 0.01) * 0.01
+    buf = av.DIR_BUFFER + (av.DIR_BUFFER_MOVING if sensed / 0.4 > av.LAST_MOVE_FAST else 0.0)
+    face = rcsc_normalize_deg(face)
+    left_dir = rcsc_normalize_deg(face - 0.5 * width)
+    left_limit = rcsc_normalize_deg(left_dir + buf)
+    right_limit = rcsc_normalize_deg(rcsc_normalize_deg(face + 0.5 * width) - buf)
+    angle = rcsc_normalize_deg(-180.0 + 5.0 * av.dir_index(left_dir))
+    while rcsc_is_left_of(angle, left_limit):
+        angle = rcsc_normalize_deg(angle + 5.0)
+    cleared = []
+    while rcsc_is_left_of(angle, right_limit):
+        cleared.append(av.dir_index(angle))
+        angle = rcsc_normalize_deg(angle + 5.0)
+    return sorted(cleared)
+
+
+def test_the_seen_directions_across_the_back_are_those_of_the_stepped_angle():
+    # every face (the cone across -180 / 180 included), each view width, at rest and moving
+    rng = np.random.default_rng(15)
+    for face in list(np.arange(-360.0, 360.0, 2.5)) + list(rng.uniform(-540.0, 540.0, 300)):
+        for width in (60.0, 120.0, 180.0):
+            state = viewed(ball=(0.6, 0.0), attacker=(0.0, 0.0, 0.0))
+            state[A + S.PVX] = rng.choice([0.0, 0.3])
+            av.clear_seen_directions(state, face, width)
+            counts = state[S.DIR_COUNT:S.DIR_COUNT + S.N_DIR_BINS]
+            assert np.flatnonzero(counts == 0.0).tolist() == _cleared_stepwise(state, face, width)
 
 
 def test_scan_field_looks_where_it_has_not_looked():

@@ -349,12 +349,22 @@ def clear_seen_directions(state, face, width):
     left_dir = rcsc_normalize_deg(face - 0.5 * width)
     left_limit = rcsc_normalize_deg(left_dir + buf)
     right_limit = rcsc_normalize_deg(rcsc_normalize_deg(face + 0.5 * width) - buf)
-    angle = rcsc_normalize_deg(-180.0 + DIR_STEP * dir_index(left_dir))
-    while rcsc_is_left_of(angle, left_limit):
-        angle = rcsc_normalize_deg(angle + DIR_STEP)
-    while rcsc_is_left_of(angle, right_limit):
-        state[DIR_COUNT + dir_index(angle)] = 0.0
-        angle = rcsc_normalize_deg(angle + DIR_STEP)
+    # the grid direction -180 + 5 m, m in 0..72, stepped by 5 deg as an AngleDeg: every
+    # value is a multiple of 5 and exact, so it is kept as m (m = 72 steps to 1: 185 is -175),
+    # and its bin is dir_index's, max(m - 1, 0), without the division (a test checks all 73)
+    m = dir_index(left_dir)
+    while rcsc_is_left_of(-180.0 + DIR_STEP * m, left_limit):
+        m = m + 1 if m < N_DIR_BINS else 1
+    while rcsc_is_left_of(-180.0 + DIR_STEP * m, right_limit):
+        state[DIR_COUNT + grid_bin(m)] = 0.0
+        m = m + 1 if m < N_DIR_BINS else 1
+
+
+@kernel
+def grid_bin(m):
+    """:func:`dir_index` of the grid direction -180 + 5 m (m in 0..72): its own index less
+    one, bin 0 for -180 (int(m - 0.1) truncated toward zero)."""
+    return max(m - 1, 0)
 
 
 @kernel
