@@ -181,7 +181,7 @@ def test_tackle_probability():
 def test_the_tackle_threshold_test_agrees_with_the_probability():
     # tackle_probability_at_least skips the probability beyond the distance its bound
     # allows: the same answer as the probability itself, for balls around that distance
-    # (the farthest with 0.8 lie about 1.65 m away) in every direction off every body
+    # (the farthest with 0.8 lies 1.64 m away) in every direction off every body
     rng = np.random.default_rng(14)
     near = 0
     for _ in range(20000):
