@@ -309,9 +309,9 @@ def goalie_catch_with(state, p, ux, uy, speed, length, bux, buy, turns_max, boun
     With ``bounded``, the goalie's turns are predicted (an atan2, an asin and a loop) only
     where the verdict of the cycle needs their number: the turns are none, or at least one,
     or at most ``turns_max``, and the steps they give rise with them, so where the fewest and
-    the most possible give the same verdict, it is the verdict (:func:`_no_turn_verdict`
-    tells none from some). Without ``bounded`` every turn count is predicted: the same
-    result, which the tests compare."""
+    the most possible give the same verdict, it is the verdict
+    (:func:`.intercept.no_turn_verdict` tells none from some). Without ``bounded`` every
+    turn count is predicted: the same result, which the tests compare."""
     k = KEEPER
     gx = state[k + PX] - state[BX]
     gy = state[k + PY] - state[BY]

@@ -268,8 +268,11 @@ def update_beliefs(state, cycle, synch, world_rng):
     # the attacker: seen within 3 m, or with the ball when it stands in the cone around it
     a = ATTACKER
     att_d = norm(state[a + PX] - kx, state[a + PY] - ky)
-    if see and (att_d <= VISIBLE_DISTANCE or (in_view and (width == WIDE or abs(normalize_deg(
-            direction_deg(state[a + PX] - kx, state[a + PY] - ky) - ball_dir)) < 0.5 * cone))):
+    seen_attacker = see and att_d <= VISIBLE_DISTANCE
+    if see and not seen_attacker and in_view:
+        seen_attacker = width == WIDE or abs(normalize_deg(
+            direction_deg(state[a + PX] - kx, state[a + PY] - ky) - ball_dir)) < 0.5 * cone
+    if seen_attacker:
         ax, ay = seen_position(kx, ky, state[a + PX], state[a + PY])
         if att_d < VELOCITY_NEAR:
             vx, vy = _seen_velocity(kx, ky, state[k + PVX], state[k + PVY], state[a + PX],
