@@ -12,6 +12,7 @@ from builders import make_state
 from keeperlab import TrialRules, simulate
 from keeperlab.kernels import attacker_view as av
 from keeperlab.kernels import state as S
+from keeperlab.kernels.geometry import rcsc_is_left_of, rcsc_normalize_deg
 
 A, K = S.ATTACKER, S.KEEPER
 
@@ -96,9 +97,10 @@ def test_the_seen_directions_are_the_grid_bins_inside_the_cone():
 
 def _cleared_stepwise(state, face, width):
     """updateDirCount's loop with its AngleDeg stepped and each bin from dir_index."""
-    from keeperlab.kernels.geometry import rcsc_is_left_of, rcsc_normalize_deg
-    sensed = np.rint(math.hypot(state[A + S.PVX], state[A + S.PVY]) / 0.01) * 0.01
-    buf = av.DIR_BUFFER + (av.DIR_BUFFER_MOVING if sensed / 0.4 > av.LAST_MOVE_FAST else 0.0)
+    step = av.SENSE_SPEED_STEP
+    sensed = np.rint(math.hypot(state[A + S.PVX], state[A + S.PVY]) / step) * step
+    moved = sensed / av.PLAYER_DECAY > av.LAST_MOVE_FAST
+    buf = av.DIR_BUFFER + (av.DIR_BUFFER_MOVING if moved else 0.0)
     face = rcsc_normalize_deg(face)
     left_dir = rcsc_normalize_deg(face - 0.5 * width)
     left_limit = rcsc_normalize_deg(left_dir + buf)
