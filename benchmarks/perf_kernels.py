@@ -13,6 +13,8 @@ The compile is in the profile too (Python and LLVM): read the ``[JIT]`` and ``li
 against each other. A library's functions are placed by the address the engine gives one of
 its global functions; the functions a kernel calls are often run from another library's
 copy (the engine resolves a linked function's name to the first library that defines it).
+This reads numba's code libraries (``numba.core.codegen.CPUCodeLibrary``: their object code,
+final module and engine), which are not a public API; it ran with numba 0.68.
 """
 
 import argparse
