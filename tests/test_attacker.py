@@ -246,7 +246,7 @@ def test_the_goalie_test_predicts_turns_only_where_their_number_decides(kickable
     verdicts = set()
     for state in states:
         bux, buy = att.unit_deg(state[S.KEEPER + S.BODY])
-        turns_max = att.goalie_turns_bound(state)
+        turns_max = att.goalie_turns_max(state)
         for ty in att.shoot_targets_y(state)[::3]:
             length = math.hypot(52.5 - state[S.BX], ty - state[S.BY])
             ux, uy = (52.5 - state[S.BX]) / length, (ty - state[S.BY]) / length

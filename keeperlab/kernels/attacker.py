@@ -291,20 +291,13 @@ def goalie_catch_along(state, p, ux, uy, speed, length):
     left out of (the shoot generator tests that once per target, not once per speed)."""
     bux, buy = unit_deg(state[KEEPER + BODY])
     return goalie_catch_with(state, p, ux, uy, speed, length, bux, buy,
-                             goalie_turns_bound(state), True)
-
-
-@kernel
-def goalie_turns_bound(state):
-    """The most turns the shoot generator's goalie test predicts for the goalie
-    (:func:`.intercept.max_turn_cycles` at its speed)."""
-    return max_turn_cycles(norm(state[KEEPER + PVX], state[KEEPER + PVY]))
+                             goalie_turns_max(state), True)
 
 
 @kernel(inline=True)
 def goalie_catch_with(state, p, ux, uy, speed, length, bux, buy, turns_max, bounded):
     """:func:`goalie_catch_along` given the goalie's body as a unit vector (bux, buy) and
-    :func:`goalie_turns_bound`, which a search computes once for all its courses.
+    :func:`goalie_turns_max`, which a search computes once for all its courses.
 
     With ``bounded``, the goalie's turns are predicted (an atan2, an asin and a loop) only
     where the verdict of the cycle needs their number: the turns are none, or at least one,
@@ -462,7 +455,7 @@ def best_shot_from(state, p, one_step_speed):
     ys = shoot_targets_y(state)
     accel_max = kick_accel_max(state, p)  # the one-kick speed's, the same for every target
     bux, buy = unit_deg(state[k + BODY])  # the goalie test's, the same for every course
-    turns_max = goalie_turns_bound(state)
+    turns_max = goalie_turns_max(state)
     lengths = np.empty(SHOOT_TARGETS)
     angles = np.empty(SHOOT_TARGETS)
     bounds = np.empty(SHOOT_TARGETS)
@@ -637,14 +630,13 @@ def _goalie_in_time(state, n_dash, bonus, step, dx, dy, control, back_dash, stal
     if state[AK_BODY_COUNT] > 1.0:
         n_turn = stale_turns
     else:
-        if n_dash + turns_max + 1 - bonus <= step:
+        if _turn_steps(n_dash, turns_max) - bonus <= step:
             return True
         n_turn = predict_player_turn_cycle(state[k + BODY],
                                            norm(state[k + PVX], state[k + PVY]),
                                            norm(dx, dy), direction_deg(dx, dy), control,
                                            back_dash)
-    n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
-    return n_step - bonus <= step
+    return _turn_steps(n_dash, n_turn) - bonus <= step
 
 
 @kernel
