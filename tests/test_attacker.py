@@ -373,6 +373,101 @@ def test_a_three_kick_sequence_sure_to_fall_short_scores_no_more_than_its_bound(
                     assert score <= kt._short_bound(reach, first, penalty)
 
 
+def _norm(x, y):
+    return math.sqrt(x * x + y * y)
+
+
+def _every_kick_sequence(state, p, tx, ty, first_speed, allowed, max_kicks):
+    """plan_kicks as the source's search reads, without its bounds or its shared terms:
+    every sequence through every pair of sub-targets, each position, kick rate, goalie
+    position and direction computed where it is used; the first of the highest score."""
+    from keeperlab.kernels.keeper_actions import goalie_control_radius
+    from keeperlab.kernels.physics import kick_rate_at
+
+    def sub_target(i, step):
+        f = 1.0 if step == 1 else 1.0 + kt.PLAYER_DECAY
+        ux, uy = att.unit_deg(state[p + S.BODY] + kt._ANGLES[i])
+        rate = min(kt.MAX_POWER * kick_rate_at(kt._DISTANCES[i], att.normalize_deg(kt._ANGLES[i])),
+                   kt.BALL_ACCEL_MAX)
+        return (state[p + S.PX] + state[p + S.PVX] * f + kt._DISTANCES[i] * ux,
+                state[p + S.PY] + state[p + S.PVY] * f + kt._DISTANCES[i] * uy, rate)
+
+    def interference(x, y, step):
+        d = kt.PLAYER_DECAY
+        f = 1.0 if step == 1 else (1.0 - d * d) / (1.0 - d)  # numba's d ** 2 is d * d
+        gx = state[S.KEEPER + S.PX] + state[S.KEEPER + S.PVX] * f
+        gy = state[S.KEEPER + S.PY] + state[S.KEEPER + S.PVY] * f
+        control = goalie_control_radius(x, y)
+        if _norm(x - gx, y - gy) < control + kt.INTERFERE_BUFFER:
+            return -1.0
+        ux, uy = att.unit_deg(state[S.KEEPER + S.BODY])
+        along, across = (x - gx) * ux + (y - gy) * uy, -(x - gx) * uy + (y - gy) * ux
+        if along > 0.0 and 1.0 - ((along / 2.0) ** 6 + (abs(across) / 1.25) ** 6) > 0.7:
+            return 500.0
+        if _norm(x - gx - kt.MAX_DASH_ACCEL * ux, y - gy - kt.MAX_DASH_ACCEL * uy) < control:
+            return 600.0
+        return 0.0
+
+    def last_kick(vx, vy, rate, x, y):
+        ux, uy = att.unit_deg(att.direction_deg(tx - x, ty - y))
+        speed = min(kt.max_speed_along(vx, vy, rate, ux, uy), first_speed)
+        return speed, kt._power(_norm(ux * speed - vx, uy * speed - vy), rate), ux, uy
+
+    bx, by, bvx, bvy = state[S.BX], state[S.BY], state[S.BVX], state[S.BVY]
+    rate_now = kt.kick_power_rate(state, p)
+    accel_now = min(kt.MAX_POWER * rate_now, kt.BALL_ACCEL_MAX)
+    speed, power, ux, uy = last_kick(bvx, bvy, accel_now, bx, by)
+    best = (kt._score(speed, first_speed, allowed, 1, power, 0.0, False), speed, 1, ux * speed,
+            uy * speed)
+    if max_kicks < 2 or speed >= first_speed - 1e-9:
+        return best
+    my_noise, rates = kt._noise_rates(state, p)
+    for i in range(kt.N_STATES):
+        x1, y1, rate1 = sub_target(i, 1)
+        v1x, v1y = x1 - bx, y1 - by
+        a1 = _norm(v1x - bvx, v1y - bvy)
+        if a1 > accel_now or _norm(v1x, v1y) > kt.BALL_SPEED_MAX:
+            continue
+        pen1 = interference(x1, y1, 1)
+        if pen1 < 0.0:
+            continue
+        miss = kt._kick_miss(my_noise, rates, a1, rate_now, v1x, v1y, i)
+        in_x, in_y = v1x * kt.BALL_DECAY, v1y * kt.BALL_DECAY
+        speed, p2, _, _ = last_kick(in_x, in_y, rate1, x1, y1)
+        score = kt._score(speed, first_speed, allowed, 2, p2, pen1, miss)
+        if score > best[0]:
+            best = (score, speed, 2, v1x, v1y)
+        for j in range(kt.N_STATES if max_kicks >= 3 else 0):
+            x2, y2, rate2 = sub_target(j, 2)
+            pen2 = interference(x2, y2, 2)
+            v2x, v2y = x2 - x1, y2 - y1
+            if pen2 < 0.0 or _norm(v2x - in_x, v2y - in_y) > rate1 or \
+                    _norm(v2x, v2y) > kt.BALL_SPEED_MAX:
+                continue
+            speed, p3, _, _ = last_kick(v2x * kt.BALL_DECAY, v2y * kt.BALL_DECAY, rate2, x2, y2)
+            score = kt._score(speed, first_speed, allowed, 3, p3, pen1 + pen2, miss)
+            if score > best[0]:
+                best = (score, speed, 3, v1x, v1y)
+    return best
+
+
+def test_the_kick_planner_chooses_as_every_sequence_tried(kickable_states):
+    # its bounds, its terms shared across sequences and its table of sub-target rates leave
+    # the choice, to the last bit, as trying every sequence gives it; on the shots the
+    # attacker chose and on other targets and speeds, with one, two and three kicks
+    kicks = set()
+    for n, state in enumerate(kickable_states[::3]):
+        score, tx, ty, speed, _ = att.best_shot(state, A)
+        plans = [(52.5, 6.0 - (n % 13), 0.8 + 0.17 * (n % 13), 3), (45.0, -10.0, 2.0, 2)]
+        if score != att.NOT_FOUND:
+            plans.append((tx, ty, speed, 3))
+        for tx, ty, speed, max_kicks in plans:
+            plan = kt.plan_kicks(state, A, tx, ty, speed, 0.99 * speed, max_kicks)
+            assert plan == _every_kick_sequence(state, A, tx, ty, speed, 0.99 * speed, max_kicks)
+            kicks.add(plan[2])
+    assert kicks == {1, 2, 3}
+
+
 def test_a_hard_first_kick_to_the_outer_ring_may_miss():
     # outer ring 0.875 m: 1.085 - 0.875 - 0.05 = 0.16 m of room for the noise
     outer, inner = kt.N_STATES - 1, 0

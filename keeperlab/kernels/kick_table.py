@@ -75,29 +75,44 @@ def max_speed_along(vx, vy, accel, ux, uy):
 
 
 @kernel
-def _sub_target(state, p, i, step):
-    """Position of sub-target ``i`` ``step`` (1 or 2) cycles ahead, and its kick rate."""
-    f = 1.0 if step == 1 else 1.0 + PLAYER_DECAY
-    cx = state[p + PX] + state[p + PVX] * f
-    cy = state[p + PY] + state[p + PVY] * f
-    ux, uy = unit_deg(state[p + BODY] + _ANGLES[i])
-    rate = kick_rate_at(_DISTANCES[i], normalize_deg(_ANGLES[i]))
-    return cx + _DISTANCES[i] * ux, cy + _DISTANCES[i] * uy, min(MAX_POWER * rate, BALL_ACCEL_MAX)
+def _sub_target_rates():
+    """Each sub-target's kick rate, as a kick's largest acceleration there (it depends on
+    the sub-target alone)."""
+    out = np.empty(N_STATES)
+    for i in range(N_STATES):
+        out[i] = min(MAX_POWER * kick_rate_at(_DISTANCES[i], normalize_deg(_ANGLES[i])),
+                     BALL_ACCEL_MAX)
+    return out
+
+
+SUB_TARGET_RATES = _sub_target_rates()
 
 
 @kernel
-def _interference(state, x, y, step):
-    """The goalie's interference with the ball left at (x, y) ``step`` cycles ahead: -1 it
-    could control it there (the sub-target is not used), else the score's penalty."""
+def _kicker_at(state, p, step):
+    """Where the kicker (player block ``p``), which only kicks, is ``step`` (1 or 2) cycles
+    ahead."""
+    f = 1.0 if step == 1 else 1.0 + PLAYER_DECAY
+    return state[p + PX] + state[p + PVX] * f, state[p + PY] + state[p + PVY] * f
+
+
+@kernel
+def _goalie_at(state, step):
+    """Where the goalie, coasting, is ``step`` cycles ahead."""
     k = KEEPER
     f = (1.0 - PLAYER_DECAY**step) / (1.0 - PLAYER_DECAY)
-    gx = state[k + PX] + state[k + PVX] * f
-    gy = state[k + PY] + state[k + PVY] * f
+    return state[k + PX] + state[k + PVX] * f, state[k + PY] + state[k + PVY] * f
+
+
+@kernel
+def _interference(gx, gy, ux, uy, x, y):
+    """The goalie's interference with the ball left at (x, y), the goalie then at (gx, gy)
+    with its body along the unit vector (ux, uy): -1 it could control it there (the
+    sub-target is not used), else the score's penalty."""
     control = goalie_control_radius(x, y)
     d = norm(x - gx, y - gy)
     if d < control + INTERFERE_BUFFER:
         return -1.0
-    ux, uy = unit_deg(state[k + BODY])
     along = (x - gx) * ux + (y - gy) * uy
     across = -(x - gx) * uy + (y - gy) * ux
     if along > 0.0 and 1.0 - ((along / 2.0) ** 6 + (abs(across) / 1.25) ** 6) > TACKLE_RATE_LIMIT:
@@ -113,13 +128,19 @@ def _power(accel, rate_limit):
 
 
 @kernel
-def _last_kick(vx, vy, rate, x, y, tx, ty, first_speed):
-    """The last kick of a sequence, the ball at (x, y) with velocity (vx, vy) and kick rate
-    ``rate``: the fastest speed toward the target (tx, ty) it reaches, at most
-    ``first_speed``, the power it takes and the direction (unit vector)."""
-    ux, uy = unit_deg(direction_deg(tx - x, ty - y))
+def _toward(x, y, tx, ty):
+    """The unit vector from (x, y) toward the target (tx, ty), by its direction (the
+    source's ``Ray2D`` from ``target_vel.th()``)."""
+    return unit_deg(direction_deg(tx - x, ty - y))
+
+
+@kernel
+def _last_kick(vx, vy, rate, ux, uy, first_speed):
+    """The last kick of a sequence, the ball with velocity (vx, vy) and kick rate ``rate``,
+    the target along the unit vector (ux, uy) from it (:func:`_toward`): the fastest speed
+    toward the target it reaches, at most ``first_speed``, and the power it takes."""
     speed = min(max_speed_along(vx, vy, rate, ux, uy), first_speed)
-    return speed, _power(norm(ux * speed - vx, uy * speed - vy), rate), ux, uy
+    return speed, _power(norm(ux * speed - vx, uy * speed - vy), rate)
 
 
 @kernel
@@ -194,36 +215,54 @@ def plan_kicks(state, p, tx, ty, first_speed, allowed, max_kicks):
     rate_now = kick_power_rate(state, p)
     accel_now = min(MAX_POWER * rate_now, BALL_ACCEL_MAX)
     # one kick
-    speed, power, ux, uy = _last_kick(bvx, bvy, accel_now, bx, by, tx, ty, first_speed)
+    ux, uy = _toward(bx, by, tx, ty)
+    speed, power = _last_kick(bvx, bvy, accel_now, ux, uy, first_speed)
     best = _score(speed, first_speed, allowed, 1, power, 0.0, False)
     best_speed, best_kicks = speed, 1
     best_vx, best_vy = ux * speed, uy * speed
     if max_kicks < 2 or speed >= first_speed - 1e-9:
         return best, best_speed, best_kicks, best_vx, best_vy
     my_noise, rates = _noise_rates(state, p)
-    # the sub-targets two cycles ahead and the goalie's interference there do not depend on
-    # the first kick: computed once, not once per first sub-target
+    # what does not depend on the first kick is computed once, not once per first
+    # sub-target: the sub-targets' directions and kick rates, the goalie's body, both
+    # kicker's and goalie's positions, and two cycles ahead each sub-target, the goalie's
+    # interference there and (once it is needed) the direction to the target from it
+    gux, guy = unit_deg(state[KEEPER + BODY])
+    c1x, c1y = _kicker_at(state, p, 1)
+    g1x, g1y = _goalie_at(state, 1)
+    sub_ux = np.empty(N_STATES)
+    sub_uy = np.empty(N_STATES)
     x2s = np.empty(N_STATES)
     y2s = np.empty(N_STATES)
-    rate2s = np.empty(N_STATES)
     pen2s = np.empty(N_STATES)
+    to_x = np.empty(N_STATES)
+    to_y = np.empty(N_STATES)
+    for j in range(N_STATES):
+        sub_ux[j], sub_uy[j] = unit_deg(state[p + BODY] + _ANGLES[j])
     if max_kicks >= 3:
+        c2x, c2y = _kicker_at(state, p, 2)
+        g2x, g2y = _goalie_at(state, 2)
         for j in range(N_STATES):
-            x2s[j], y2s[j], rate2s[j] = _sub_target(state, p, j, 2)
-            pen2s[j] = _interference(state, x2s[j], y2s[j], 2)
+            x2s[j] = c2x + _DISTANCES[j] * sub_ux[j]
+            y2s[j] = c2y + _DISTANCES[j] * sub_uy[j]
+            pen2s[j] = _interference(g2x, g2y, gux, guy, x2s[j], y2s[j])
+            to_x[j] = np.nan  # not yet computed
     for i in range(N_STATES):
-        x1, y1, rate1 = _sub_target(state, p, i, 1)
+        x1 = c1x + _DISTANCES[i] * sub_ux[i]
+        y1 = c1y + _DISTANCES[i] * sub_uy[i]
+        rate1 = SUB_TARGET_RATES[i]
         v1x, v1y = x1 - bx, y1 - by
         a1 = norm(v1x - bvx, v1y - bvy)
         if a1 > accel_now or norm(v1x, v1y) > BALL_SPEED_MAX:
             continue
-        pen1 = _interference(state, x1, y1, 1)
+        pen1 = _interference(g1x, g1y, gux, guy, x1, y1)
         if pen1 < 0.0:
             continue
         miss = _kick_miss(my_noise, rates, a1, rate_now, v1x, v1y, i)
         # two kicks: the second from sub-target i
         in_x, in_y = v1x * BALL_DECAY, v1y * BALL_DECAY
-        speed, p2, _, _ = _last_kick(in_x, in_y, rate1, x1, y1, tx, ty, first_speed)
+        ux, uy = _toward(x1, y1, tx, ty)
+        speed, p2 = _last_kick(in_x, in_y, rate1, ux, uy, first_speed)
         score = _score(speed, first_speed, allowed, 2, p2, pen1, miss)
         if score > best:
             best, best_speed, best_kicks, best_vx, best_vy = score, speed, 2, v1x, v1y
@@ -234,7 +273,7 @@ def plan_kicks(state, p, tx, ty, first_speed, allowed, max_kicks):
             pen2 = pen2s[j]
             if pen2 < 0.0:
                 continue
-            x2, y2, rate2 = x2s[j], y2s[j], rate2s[j]
+            x2, y2, rate2 = x2s[j], y2s[j], SUB_TARGET_RATES[j]
             v2x, v2y = x2 - x1, y2 - y1
             a2 = norm(v2x - in_x, v2y - in_y)
             if a2 > rate1 or norm(v2x, v2y) > BALL_SPEED_MAX:
@@ -245,7 +284,9 @@ def plan_kicks(state, p, tx, ty, first_speed, allowed, max_kicks):
             reach = norm(in2x, in2y) + rate2 + REACH_MARGIN
             if reach < first_speed - 1e-9 and _short_bound(reach, first_speed, pen1 + pen2) <= best:
                 continue
-            speed, p3, _, _ = _last_kick(in2x, in2y, rate2, x2, y2, tx, ty, first_speed)
+            if np.isnan(to_x[j]):
+                to_x[j], to_y[j] = _toward(x2, y2, tx, ty)
+            speed, p3 = _last_kick(in2x, in2y, rate2, to_x[j], to_y[j], first_speed)
             score = _score(speed, first_speed, allowed, 3, p3, pen1 + pen2, miss)
             if score > best:
                 best, best_speed, best_kicks, best_vx, best_vy = score, speed, 3, v1x, v1y
