@@ -436,9 +436,12 @@ def believes_opponent_kickable(sx, sy, ox, oy, opponent_count, bx, by, ball_coun
     more than a cycle before the ball is passed over (world_model.cpp:116-148, :3567-3572)."""
     if tackling or opponent_count > ball_count + 1.0:
         return False
+    gap = norm(ox - bx, oy - by)
+    if gap >= KICKABLE_AREA + 2.0 * KICKABLE_ERROR_MAX:
+        return False  # beyond any margin: the two distances are not needed
     margin = min(KICKABLE_ERROR_MAX, KICKABLE_ERROR_RATE * norm(bx - sx, by - sy)) + \
         min(KICKABLE_ERROR_MAX, KICKABLE_ERROR_RATE * norm(ox - sx, oy - sy))
-    return norm(ox - bx, oy - by) < KICKABLE_AREA + margin
+    return gap < KICKABLE_AREA + margin
 
 
 @kernel
