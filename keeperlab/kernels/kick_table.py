@@ -224,9 +224,9 @@ def plan_kicks(state, p, tx, ty, first_speed, allowed, max_kicks):
         return best, best_speed, best_kicks, best_vx, best_vy
     my_noise, rates = _noise_rates(state, p)
     # what does not depend on the first kick is computed once, not once per first
-    # sub-target: the sub-targets' directions and kick rates, the goalie's body, both
-    # kicker's and goalie's positions, and two cycles ahead each sub-target, the goalie's
-    # interference there and (once it is needed) the direction to the target from it
+    # sub-target: the sub-targets' directions and kick rates, the goalie's body, the
+    # kicker's and the goalie's positions, and for each sub-target two cycles ahead, the
+    # goalie's interference there and (once it is needed) the direction from it to the target
     gux, guy = unit_deg(state[KEEPER + BODY])
     c1x, c1y = _kicker_at(state, p, 1)
     g1x, g1y = _goalie_at(state, 1)
