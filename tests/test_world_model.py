@@ -193,22 +193,28 @@ def test_the_kickable_test_has_librcscs_margins():
 
 
 def test_the_kickable_test_is_librcscs_formula_at_its_widest_margin():
-    # both objects beyond 12.5 m, each margin its 0.25 m cap: an opponent the ball is at
-    # least the kickable area plus 0.5 m from is passed over before the distances are taken
+    # an opponent the ball is at least the kickable area plus 0.5 m (two 0.25 m caps) from
+    # is passed over before the two distances are taken: the verdict is the formula's, for
+    # a player far enough for both caps (40 m) and one nearer (10-30 m)
+    def dist(dx, dy):
+        return math.sqrt(dx * dx + dy * dy)
+
     rng = np.random.default_rng(3)
     widest = KICKABLE_AREA + 0.5
     gaps = [widest, np.nextafter(widest, 0.0), np.nextafter(widest, 2.0),
             *rng.uniform(widest - 0.05, widest + 0.05, 200)]
+    verdicts = set()
     for g in gaps:
         for sx, sy in ((0.0, 0.0), (30.0 - 20.0 * rng.random(), 5.0)):
             angle = rng.uniform(-math.pi, math.pi)
             bx, by = 40.0, 2.0
             ox, oy = bx + g * math.cos(angle), by + g * math.sin(angle)
-            gap = math.sqrt((ox - bx) ** 2 + (oy - by) ** 2)
-            margin = min(0.25, 0.02 * math.sqrt((bx - sx) ** 2 + (by - sy) ** 2)) + \
-                min(0.25, 0.02 * math.sqrt((ox - sx) ** 2 + (oy - sy) ** 2))
-            expected = gap < KICKABLE_AREA + margin
+            margin = min(0.25, 0.02 * dist(bx - sx, by - sy)) + \
+                min(0.25, 0.02 * dist(ox - sx, oy - sy))
+            expected = dist(ox - bx, oy - by) < KICKABLE_AREA + margin
             assert W.believes_opponent_kickable(sx, sy, ox, oy, 0.0, bx, by, 0.0, False) == expected
+            verdicts.add(expected)
+    assert verdicts == {True, False}
 
 
 def test_no_effect_for_a_stale_or_tackling_opponent_or_when_the_keeper_can_kick():
