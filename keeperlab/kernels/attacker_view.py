@@ -461,20 +461,26 @@ def scan_field(state, next_body, mx, my, view, pitch):
     size = SCAN_WINDOW[view]
     half_range = 0.5 * (width - 7.5)
     angle = rcsc_normalize_deg(rcsc_normalize_deg(next_body) + (-NECK_RANGE - 0.5 * width))
-    window = np.empty(size)  # the bins summed, as a ring: window[k % size] is popped k-th
+    # the walk's angles and the count of each, read before it: face k's window pops bins[k]
+    # (bins[k + 1] once the first window is gone) and pushes bins[size + k + 1], the values
+    # and the order of the source's ring
+    n = size + SCAN_CANDIDATES + 1
+    walk = np.empty((2, n))
+    for j in range(n):
+        walk[0, j] = angle
+        walk[1, j] = dir_count(state, angle)
+        angle = rcsc_normalize_deg(angle + DIR_STEP)
     total = 0.0
     for j in range(size):
-        window[j] = dir_count(state, angle)
-        total += window[j]
-        angle = rcsc_normalize_deg(angle + DIR_STEP)
+        total += walk[1, j]
     best = 0.0
     face = next_body
     cw, sw = SCAN_EDGE_TURN[view]
     c5, s5 = SCAN_STEP_TURN
-    cx, cy = unit_deg(rcsc_normalize_deg(angle - half_range)) if pitch else (1.0, 0.0)
+    cx, cy = unit_deg(rcsc_normalize_deg(walk[0, size] - half_range)) if pitch else (1.0, 0.0)
     for k in range(SCAN_CANDIDATES):
-        candidate = rcsc_normalize_deg(angle - half_range)
         if total > best:
+            candidate = rcsc_normalize_deg(walk[0, size + k] - half_range)
             ok = True
             if pitch:
                 verdict = _pitch_verdict(mx, my, cx, cy, cw, sw)
@@ -484,10 +490,8 @@ def scan_field(state, next_body, mx, my, view, pitch):
                 face = candidate
         if pitch:
             cx, cy = cx * c5 - cy * s5, cx * s5 + cy * c5  # the next face's
-        total -= window[k % size]
-        angle = rcsc_normalize_deg(angle + DIR_STEP)
-        window[k % size] = dir_count(state, angle)
-        total += window[k % size]
+        total -= walk[1, k if k < size else k + 1]
+        total += walk[1, size + k + 1]
     return face
 
 
