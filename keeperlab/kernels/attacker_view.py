@@ -461,9 +461,9 @@ def scan_field(state, next_body, mx, my, view, pitch):
     size = SCAN_WINDOW[view]
     half_range = 0.5 * (width - 7.5)
     angle = rcsc_normalize_deg(rcsc_normalize_deg(next_body) + (-NECK_RANGE - 0.5 * width))
-    # the walk's angles and the count of each, read before it: face k's window pops bins[k]
-    # (bins[k + 1] once the first window is gone) and pushes bins[size + k + 1], the values
-    # and the order of the source's ring
+    # the walk's angles and the count of each, read before it: face k's window pops count k
+    # (k + 1 once the first window is gone) and pushes count size + k + 1, the values and
+    # the order of the source's ring
     n = size + SCAN_CANDIDATES + 1
     walk = np.empty((2, n))
     for j in range(n):
