@@ -1,8 +1,11 @@
 """librcsc's interception (SelfInterceptV13 candidates, Body_Intercept2009's choice)."""
 
+import math
+
 import numpy as np
 from builders import make_state
 
+from keeperlab.constants import PLAYER_REAL_SPEED_MAX
 from keeperlab.kernels import commands as cmd
 from keeperlab.kernels import intercept
 from keeperlab.kernels import self_intercept as I
@@ -87,3 +90,39 @@ def test_the_trap_power_takes_the_dash_rate_at_the_global_angle():
     west = I._trap_power(0.5, 0.0, 180.0, 1.0, 180.0, 0.6, -0.6)
     assert east > 0.0
     assert abs(west / east - 1.0 / 0.6) < 1e-9
+
+
+def _far_cycles(state, px, py, start, goalie):
+    """The cycles from ``start`` before the first the player may reach, by the search's own
+    test, each ball position as the search computes it."""
+    far = 0
+    for cycle in range(start, I.MAX_CYCLE + 1):
+        f = intercept.ball_travel_factor(cycle)
+        bx = state[S.BX] + state[S.BVX] * f
+        by = state[S.BY] + state[S.BVY] * f
+        d = math.sqrt((bx - px) * (bx - px) + (by - py) * (by - py))
+        if not d > I.control_radius(bx, by, goalie) + cycle * PLAYER_REAL_SPEED_MAX:
+            break
+        far += 1
+    return far
+
+
+def test_the_cycles_passed_over_are_each_too_far_to_reach():
+    # the search passes over the cycles before first_within_reach: every one of them fails
+    # its own test, and nearly all the cycles that do are passed over (balls of every
+    # speed and direction, players anywhere, goalie or not, a few starts)
+    rng = np.random.default_rng(5)
+    far = skipped = 0
+    for n in range(4000):
+        goalie = n % 2 == 0
+        state = make_state(ball=(rng.uniform(-50.0, 52.0), rng.uniform(-33.0, 33.0)),
+                           ball_vel=tuple(rng.uniform(-2.0, 2.0, 2) * (n % 5 != 0)))
+        px, py = rng.uniform(-52.0, 52.0), rng.uniform(-34.0, 34.0)
+        if n % 7 == 0:  # near the ball's line
+            px, py = state[S.BX] + 8.0 * state[S.BVX], state[S.BY] + 8.0 * state[S.BVY] + 0.5
+        for start in (1, 2, 7):
+            first = I.first_within_reach(state, px, py, start, goalie)
+            assert first - start <= _far_cycles(state, px, py, start, goalie)
+            far += _far_cycles(state, px, py, start, goalie)
+            skipped += first - start
+    assert skipped >= 0.9 * far

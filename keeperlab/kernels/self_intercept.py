@@ -412,6 +412,35 @@ def resume_intercept(state, p, goalie, toward_goal, out, n, opp_min):
     return _more_cycles(state, p, goalie, toward_goal, out, n, last + 1, last, False, opp_min)
 
 
+# m: how much farther than its reach a bound must put the ball to pass a cycle over; far
+# above the rounding of the ball's path and of the distance (about 1e-13 m on the pitch)
+REACH_BOUND_MARGIN = 1e-6
+
+
+@kernel
+def first_within_reach(state, px, py, start, goalie):
+    """The first cycle from ``start`` (at most ``MAX_CYCLE`` + 1) whose ball may lie within
+    the player's reach: the control radius plus a full-speed run of one metre a cycle from
+    (px, py), the test by which :func:`_more_cycles` passes a cycle over. Every earlier
+    cycle's ball is farther by ``REACH_BOUND_MARGIN`` at least, by the ball line's
+    geometry: its distance is the hypotenuse of the lateral distance from the line and the
+    distance along it, against the largest control radius. Squares, no square root."""
+    control = max(CATCHABLE_REACH, KICKABLE_AREA) if goalie else KICKABLE_AREA
+    bvx, bvy = state[BVX], state[BVY]
+    speed = norm(bvx, bvy)
+    ux, uy = (bvx / speed, bvy / speed) if speed > 0.0 else (1.0, 0.0)
+    dx, dy = state[BX] - px, state[BY] - py
+    lateral = -dx * uy + dy * ux
+    lateral2 = lateral * lateral
+    along0 = dx * ux + dy * uy
+    for cycle in range(start, MAX_CYCLE + 1):
+        along = along0 + speed * ball_travel_factor(cycle)
+        reach = control + cycle * PLAYER_REAL_SPEED_MAX + REACH_BOUND_MARGIN
+        if lateral2 + along * along <= reach * reach:
+            return cycle
+    return MAX_CYCLE + 1
+
+
 @kernel
 def _more_cycles(state, p, goalie, toward_goal, out, n, start, first, first_only, opp_min):
     """:func:`self_intercept`'s search from cycle ``start`` on, ``n`` rows found so far and
@@ -422,6 +451,11 @@ def _more_cycles(state, p, goalie, toward_goal, out, n, start, first, first_only
     body = state[p + BODY]
     speed = norm(pvx, pvy)
     body_x, body_y = unit_deg(body)  # the dash direction of candidates that do not turn
+    # the cycles before the first the player may reach are passed over at once: each would
+    # be too far (below), and the loop's stops are each for good once met (a later cycle,
+    # an opponent's reach, the ball, which starts within the pitch's 5 m margin, beyond it)
+    if abs(state[BX]) <= PITCH_HALF_LENGTH + 5.0 and abs(state[BY]) <= PITCH_HALF_WIDTH + 5.0:
+        start = first_within_reach(state, px, py, start, goalie)
     for cycle in range(start, MAX_CYCLE + 1):
         if first > 0 and cycle > first + SEARCH_AFTER_FIRST:
             break
