@@ -258,6 +258,33 @@ def test_the_goalie_test_predicts_turns_only_where_their_number_decides(kickable
     assert verdicts == {0, 1, 2}
 
 
+def _length_cases(rng):
+    """(speed, length, cycle, drawn): random courses (drawn), and lengths within a few ulps of
+    the travel."""
+    for _ in range(20000):
+        speed = rng.choice([rng.uniform(0.1, 3.0), rng.uniform(-0.5, 0.5), 0.0])
+        cycle = int(rng.integers(1, 60))
+        travelled = speed * ki.ball_travel_factor(cycle)
+        yield speed, rng.choice([rng.uniform(0.0, 60.0), 0.0]), cycle, True
+        for k in (-3, -1, 0, 1, 3):  # the travel within rounding of the length
+            yield speed, max(0.0, travelled * (1.0 + k * 2.0**-52)), cycle, False
+
+
+def test_the_shoot_courses_reach_step_is_decided_as_calc_length_geom_series_decides_it():
+    # before_length_covered tells the shoot test's loop bound from the ball's travel, and
+    # takes the logarithm only within its margin: the answers of the bound it replaces
+    rng = np.random.default_rng(21)
+    answers, near = set(), 0
+    for speed, length, cycle, drawn in _length_cases(rng):
+        travelled = speed * ki.ball_travel_factor(cycle)
+        expected = cycle < math.ceil(att.ball_cycles_to_travel(speed, length))
+        assert att.before_length_covered(travelled, speed, length, cycle) == expected, \
+            (speed, length, cycle)
+        answers.add((drawn, expected))
+        near += drawn and abs(travelled - length) <= att.COVERED_MARGIN * length
+    assert len(answers) == 4 and near < 0.4 * 20000  # the logarithm for speed 0, length 0
+
+
 def _self_positions_stepwise(state, ux, uy, turns, max_dashes, reserve, stop_at_edges):
     """createSelfCache step by step, every dash's power from the stamina then."""
     x, y = state[A + S.PX] + state[A + S.PVX], state[A + S.PY] + state[A + S.PVY]

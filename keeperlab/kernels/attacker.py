@@ -312,7 +312,6 @@ def goalie_catch_with(state, p, ux, uy, speed, length, bux, buy, turns_max, boun
     if along < -1.0:
         return 0  # FieldAnalyzer::estimate_min_reach_cycle: behind the start
     min_cycle = max(1, int(math.floor(abs(-gx * uy + gy * ux) / PLAYER_REAL_SPEED_MAX)))
-    reach_step = int(math.ceil(ball_cycles_to_travel(speed, length)))
     noise = SHOOT_GOALIE_SEEN_NOISE * norm(state[k + PX] - state[p + PX],
                                            state[k + PY] - state[p + PY])
     gvx = state[k + PVX]
@@ -321,8 +320,11 @@ def goalie_catch_with(state, p, ux, uy, speed, length, bux, buy, turns_max, boun
     pos_count = max(0.0, state[AK_POS_COUNT])  # cycles since the attacker saw the goalie
     turns_known = state[AK_BODY_COUNT] <= 1.0  # else no turn is predicted
     maybe = 0
-    for cycle in range(min_cycle, reach_step):
+    # up to the cycle the ball covers the course (calc_length_geom_series, rounded up)
+    for cycle in range(min_cycle, NEVER_COVERED):
         travelled = speed * ball_travel_factor(cycle)
+        if not before_length_covered(travelled, speed, length, cycle):
+            break
         bx = state[BX] + ux * travelled
         by = state[BY] + uy * travelled
         if bx > PITCH_HALF_LENGTH:
@@ -378,16 +380,40 @@ def _turn_steps(n_dash, n_turn):
     return n_dash if n_turn == 0 else n_turn + n_dash + 1
 
 
+NEVER_COVERED = 1000000  # cycles: what calc_length_geom_series answers for a length never covered
+# how far (relative) the travel must lie from the length for :func:`before_length_covered` to
+# decide without the logarithm: far above the rounding of either (about 1e-14 relative)
+COVERED_MARGIN = 1e-9
+
+
 @kernel
 def ball_cycles_to_travel(speed, length):
     """librcsc ``calc_length_geom_series``: cycles for a ball leaving at ``speed`` to cover
     ``length`` (a large number when it never does)."""
     if speed <= 0.0:
-        return 1.0e6
+        return float(NEVER_COVERED)
     rest = 1.0 - length * (1.0 - BALL_DECAY) / speed
     if rest <= 0.0:
-        return 1.0e6
+        return float(NEVER_COVERED)
     return math.log(rest) / math.log(BALL_DECAY)
+
+
+@kernel(inline=True)
+def before_length_covered(travelled, speed, length, cycle):
+    """``cycle < ceil(ball_cycles_to_travel(speed, length))`` for a whole ``cycle`` from 1 to
+    ``NEVER_COVERED`` - 1, given ``travelled`` = speed x ball_travel_factor(cycle), the ball's
+    travel by then: the ball has not yet covered ``length``. ball_cycles_to_travel is
+    log(rest) / log(decay) with rest = 1 - length (1 - decay) / speed, and cycle < it
+    exactly when rest < decay^cycle, that is travelled < length; the logarithm is taken only
+    where the two lie within ``COVERED_MARGIN`` of each other. The margin holds against the
+    rounding because a cycle from 1 on puts the bound where rest <= decay, and there a
+    relative 1e-9 of the length moves log(rest) by 1e-9 x (1 - rest) / rest, against
+    rest's own rounding of about 1e-16 / rest."""
+    if travelled < length * (1.0 - COVERED_MARGIN):
+        return True
+    if travelled > length * (1.0 + COVERED_MARGIN):
+        return False
+    return cycle < math.ceil(ball_cycles_to_travel(speed, length))
 
 
 @kernel
