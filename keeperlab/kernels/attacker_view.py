@@ -78,7 +78,7 @@ from .geometry import (
     unit_deg,
 )
 from .jit import kernel
-from .perception import seen_position
+from .perception import seen_position_at
 from .physics import kick_rate_at
 from .state import (
     AK_BODY,
@@ -308,13 +308,14 @@ def see_keeper(state, face, width):
     ax, ay = state[a + PX], state[a + PY]
     dx, dy = state[k + PX] - ax, state[k + PY] - ay
     d = norm(dx, dy)
-    in_cone = abs(normalize_deg(direction_deg(dx, dy) - face)) < 0.5 * width
+    direction = direction_deg(dx, dy)
+    in_cone = abs(normalize_deg(direction - face)) < 0.5 * width
     if in_cone:
-        x, y = seen_position(ax, ay, state[k + PX], state[k + PY])
+        x, y = seen_position_at(ax, ay, state[k + PX], state[k + PY], d, direction)
         _seen_keeper(state, x, y, d <= UNUM_FAR)
         return
     if d <= VISIBLE_DISTANCE:
-        x, y = seen_position(ax, ay, state[k + PX], state[k + PY])
+        x, y = seen_position_at(ax, ay, state[k + PX], state[k + PY], d, direction)
         if state[AK_KNOWN] > 0.0:
             gap = norm(x - state[AK_X], y - state[AK_Y])
             seen_d = norm(x - ax, y - ay)

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from .geometry import norm
+from .geometry import direction_deg, norm
 from .jit import kernel
 from .state import ATTACKER, BX, BY, KEEPER, PX, PY
 
@@ -76,11 +76,18 @@ def seen_position(viewer_x, viewer_y, x, y):
     """Where a viewer at (viewer_x, viewer_y) believes an object at (x, y) is."""
     dx = x - viewer_x
     dy = y - viewer_y
-    d = norm(dx, dy)
+    return seen_position_at(viewer_x, viewer_y, x, y, norm(dx, dy), direction_deg(dx, dy))
+
+
+@kernel
+def seen_position_at(viewer_x, viewer_y, x, y, d, direction):
+    """:func:`seen_position` given the object's distance ``d`` = norm(x - viewer_x,
+    y - viewer_y) and ``direction`` = direction_deg of the same difference (deg), which a
+    caller that has already computed them passes on."""
     if d <= 0.0:
         return x, y
     seen_d = seen_distance(d)
-    degree = math.floor(math.degrees(math.atan2(dy, dx)) / DIRECTION_STEP + 0.5) + 180
+    degree = math.floor(direction / DIRECTION_STEP + 0.5) + 180
     return (viewer_x + seen_d * DIRECTION_COS_SIN[0, degree],
             viewer_y + seen_d * DIRECTION_COS_SIN[1, degree])
 

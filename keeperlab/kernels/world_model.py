@@ -66,7 +66,7 @@ from .intercept import (
     KICKABLE_ERROR_RATE,
 )
 from .jit import kernel
-from .perception import copy_state, quantise, seen_distance, seen_position
+from .perception import copy_state, quantise, seen_distance, seen_position_at
 from .state import (
     AK_KNOWN,
     AK_POS_COUNT,
@@ -244,7 +244,9 @@ def update_beliefs(state, cycle, synch, world_rng):
         state[WM_LOST] = 0.0
     previous_x, previous_y = state[WM_BX], state[WM_BY]
     if seen_ball:
-        bx, by = seen_position(kx, ky, state[BX], state[BY])
+        if not (see and looking):  # seen by the all-round sense, its direction not yet taken
+            ball_dir = direction_deg(state[BX] - kx, state[BY] - ky)
+        bx, by = seen_position_at(kx, ky, state[BX], state[BY], ball_d, ball_dir)
         in_cone = in_view
         with_velocity = False
         if in_cone and ball_d < VELOCITY_FAR:
@@ -269,11 +271,17 @@ def update_beliefs(state, cycle, synch, world_rng):
     a = ATTACKER
     att_d = norm(state[a + PX] - kx, state[a + PY] - ky)
     seen_attacker = see and att_d <= VISIBLE_DISTANCE
+    att_dir = math.nan  # taken where the cone test needs it, else for the seen position
     if see and not seen_attacker and in_view:
-        seen_attacker = width == WIDE or abs(normalize_deg(
-            direction_deg(state[a + PX] - kx, state[a + PY] - ky) - ball_dir)) < 0.5 * cone
+        if width == WIDE:
+            seen_attacker = True
+        else:
+            att_dir = direction_deg(state[a + PX] - kx, state[a + PY] - ky)
+            seen_attacker = abs(normalize_deg(att_dir - ball_dir)) < 0.5 * cone
     if seen_attacker:
-        ax, ay = seen_position(kx, ky, state[a + PX], state[a + PY])
+        if math.isnan(att_dir):
+            att_dir = direction_deg(state[a + PX] - kx, state[a + PY] - ky)
+        ax, ay = seen_position_at(kx, ky, state[a + PX], state[a + PY], att_d, att_dir)
         if att_d < VELOCITY_NEAR:
             vx, vy = _seen_velocity(kx, ky, state[k + PVX], state[k + PVY], state[a + PX],
                                     state[a + PY], state[a + PVX], state[a + PVY])
@@ -368,11 +376,12 @@ def attacker_sees_ball(state, see, cone_dir, half):
     a = ATTACKER
     ax, ay = state[a + PX], state[a + PY]
     true_d = norm(state[BX] - ax, state[BY] - ay)
-    true_off = 0.0  # read only in a cycle with a see
+    true_dir = true_off = 0.0  # read only in a cycle with a see
     if see:
-        true_off = abs(normalize_deg(direction_deg(state[BX] - ax, state[BY] - ay) - cone_dir))
+        true_dir = direction_deg(state[BX] - ax, state[BY] - ay)
+        true_off = abs(normalize_deg(true_dir - cone_dir))
     if see and (true_d <= VISIBLE_DISTANCE or true_off < half):
-        bx, by = seen_position(ax, ay, state[BX], state[BY])
+        bx, by = seen_position_at(ax, ay, state[BX], state[BY], true_d, true_dir)
         if true_d < VELOCITY_NEAR and true_off < half:
             vx, vy = _seen_velocity(ax, ay, state[a + PVX], state[a + PVY], state[BX], state[BY],
                                     state[BVX], state[BVY])
