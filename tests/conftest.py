@@ -1,6 +1,7 @@
 """Shared fixtures, and the kernels compiled on two processes before the test workers start."""
 
 import os
+import subprocess
 
 import numpy as np
 import pytest
@@ -49,3 +50,26 @@ def quiet_rules():
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+@pytest.fixture
+def keeperlab_cli(capsys):
+    """Run ``keeperlab ARGS`` in this process: (exit status, stdout, stderr) as the
+    interpreter would end ``python -m keeperlab ARGS`` (a ``SystemExit`` message goes to
+    stderr with status 1). For the checks of the arguments, which end before any work:
+    starting an interpreter for each cost about a second; ``tests/test_cli.py`` runs the
+    real entry point too."""
+    from keeperlab.cli import main
+
+    def run(*args):
+        capsys.readouterr()
+        try:
+            status = main(list(args))
+        except SystemExit as exit_:
+            status = exit_.code
+        out, err = capsys.readouterr()
+        if isinstance(status, str):
+            err, status = err + status + "\n", 1
+        return subprocess.CompletedProcess(("keeperlab", *args), status or 0, out, err)
+
+    return run

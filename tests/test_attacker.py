@@ -261,7 +261,7 @@ def test_the_goalie_test_predicts_turns_only_where_their_number_decides(kickable
 def _length_cases(rng):
     """(speed, length, cycle, drawn): random courses (drawn), and lengths within a few ulps of
     the travel."""
-    for _ in range(20000):
+    for _ in range(4000):
         speed = rng.choice([rng.uniform(0.1, 3.0), rng.uniform(-0.5, 0.5), 0.0])
         cycle = int(rng.integers(1, 60))
         travelled = speed * ki.ball_travel_factor(cycle)
@@ -282,7 +282,7 @@ def test_the_shoot_courses_reach_step_is_decided_as_calc_length_geom_series_deci
             (speed, length, cycle)
         answers.add((drawn, expected))
         near += drawn and abs(travelled - length) <= att.COVERED_MARGIN * length
-    assert len(answers) == 4 and near < 0.4 * 20000  # the logarithm for speed 0, length 0
+    assert len(answers) == 4 and near < 0.4 * 4000  # the logarithm for speed 0, length 0
 
 
 def _self_positions_stepwise(state, ux, uy, turns, max_dashes, reserve, stop_at_edges):

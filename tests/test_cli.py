@@ -43,22 +43,28 @@ def test_simulate_text():
     (("--keeper", "wall"), "--keeper"),
     (("--seed", "-1"), "--seed"),
 ])
-def test_bad_arguments_exit_non_zero_naming_the_argument(args, word):
-    run = keeperlab("simulate", *args)
+def test_bad_arguments_exit_non_zero_naming_the_argument(keeperlab_cli, args, word):
+    run = keeperlab_cli("simulate", *args)
     assert run.returncode != 0
     assert word in run.stderr
 
 
-def test_reproduce_refuses_no_jobs():
-    run = keeperlab("reproduce", "--jobs", "0")
+def test_the_entry_point_exits_with_argparses_status_and_message():
+    # the in-process runs above stand for this: argparse's exit status 2 and its message
+    run = keeperlab("simulate", "--episodes", "0")
+    assert run.returncode == 2 and "--episodes" in run.stderr, run.stderr
+
+
+def test_reproduce_refuses_no_jobs(keeperlab_cli):
+    run = keeperlab_cli("reproduce", "--jobs", "0")
     assert run.returncode != 0 and "--jobs" in run.stderr
 
 
-def test_compile_fills_the_cache_and_refuses_no_processes():
+def test_compile_fills_the_cache_and_refuses_no_processes(keeperlab_cli):
     run = keeperlab("compile")
     assert run.returncode == 0, run.stderr
     assert "kernels compiled or loaded in" in run.stdout
-    run = keeperlab("compile", "--processes", "0")
+    run = keeperlab_cli("compile", "--processes", "0")
     assert run.returncode != 0 and "--processes" in run.stderr
 
 
@@ -91,11 +97,10 @@ def test_simulate_agent2d():
     (("train", "--out", "x.npz", "--max-episodes", "5"), "--max-episodes"),
     (("train",), "--out"),
 ])
-def test_bad_sarsa_arguments(args, word):
-    run = keeperlab(*args)
+def test_bad_sarsa_arguments(keeperlab_cli, args, word):
+    run = keeperlab_cli(*args)
     assert run.returncode != 0
     assert word in run.stderr
-
 
 
 @pytest.mark.parametrize("args", [
@@ -103,9 +108,9 @@ def test_bad_sarsa_arguments(args, word):
     ("train", "--max-episodes", "10"),
     ("sweep", "--experiments", "1", "--episodes", "1", "--strategies", "move", "--store", "{tmp}"),
 ], ids=lambda args: args[0])
-def test_an_output_file_in_a_missing_folder_is_refused(tmp_path, args):
+def test_an_output_file_in_a_missing_folder_is_refused(keeperlab_cli, tmp_path, args):
     missing = tmp_path / "missing" / "folder" / "out.file"
-    run = keeperlab(*(a.format(tmp=tmp_path / "store") for a in args), "--out", str(missing))
+    run = keeperlab_cli(*(a.format(tmp=tmp_path / "store") for a in args), "--out", str(missing))
     assert run.returncode != 0
     assert "--out" in run.stderr and "does not exist" in run.stderr, run.stderr
     assert not (tmp_path / "missing").exists() and not (tmp_path / "store").exists()
@@ -114,7 +119,7 @@ def test_an_output_file_in_a_missing_folder_is_refused(tmp_path, args):
 def test_a_pickle_as_weights_is_not_a_keeper_and_gets_no_unsafe_advice(tmp_path):
     path = tmp_path / "weights.npz"
     path.write_bytes(pickle.dumps({"weights": [1.0]}))
-    run = keeperlab("simulate", "--keeper", "sarsa", "--weights", str(path))
+    run = keeperlab("simulate", "--keeper", "sarsa", "--weights", str(path))  # the real exit
     assert run.returncode != 0
     assert "weights.npz' is not a keeperlab Sarsa keeper" in run.stderr, run.stderr
     assert "allow_pickle" not in run.stderr and "unsafe" not in run.stderr

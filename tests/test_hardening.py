@@ -2,8 +2,6 @@
 API and the command line."""
 
 import pickle
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -115,8 +113,7 @@ def test_a_missing_weights_file_says_so(tmp_path):
     (("render", "--seed", "1"), "--out"),
     (("render", "--keeper", "sarsa", "--out", "x.gif"), "--keeper"),
 ])
-def test_bad_command_lines(args, word):
-    run = subprocess.run([sys.executable, "-m", "keeperlab", *args], capture_output=True,
-                         text=True, timeout=300)
+def test_bad_command_lines(keeperlab_cli, args, word):
+    run = keeperlab_cli(*args)
     assert run.returncode != 0
     assert word in run.stderr
