@@ -126,3 +126,20 @@ def test_the_cycles_passed_over_are_each_too_far_to_reach():
             far += _far_cycles(state, px, py, start, goalie)
             skipped += first - start
     assert skipped >= 0.9 * far
+
+
+def test_the_turn_margin_takes_the_arc_sine_only_where_it_can_exceed_the_threshold():
+    # predictTurnCycle's margin, written as the source has it: the shortcut below
+    # TURN_MARGIN_SIN gives its bits, for distances around where asin reaches 12.5 deg
+    rng = np.random.default_rng(6)
+    shortcut = 0
+    for control in (I.KICKABLE_AREA, I.CATCHABLE_REACH, 0.6):
+        buffer = max(0.5, control - 0.25)
+        edge = buffer / math.sin(math.radians(I.MIN_TURN_THRESHOLD))
+        for d in np.concatenate([rng.uniform(control - 0.15, 40.0, 3000),
+                                 edge * (1.0 + rng.uniform(-1e-11, 1e-11, 2000)),
+                                 [edge, np.nextafter(edge, 0.0), np.nextafter(edge, 99.0)]]):
+            expected = max(I.MIN_TURN_THRESHOLD, math.degrees(math.asin(min(1.0, buffer / d))))
+            assert I.turn_margin(control, d) == expected, (control, d)
+            shortcut += buffer / d <= I.TURN_MARGIN_SIN
+    assert shortcut > 0.5 * 3 * 5003

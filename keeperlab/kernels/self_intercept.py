@@ -88,6 +88,9 @@ MIN_TURN_THRESHOLD = 12.5  # deg, MIN_TURN_THR
 # cos(12.5 deg) and a margin far above the rounding of the angles (1e-9 in the cosine, about
 # 3e-7 deg): a direction whose cosine to the body exceeds it is within MIN_TURN_THRESHOLD
 FACING_COS = math.cos(math.radians(MIN_TURN_THRESHOLD)) + 1e-9
+# sin(12.5 deg) less a relative 1e-12, far above the rounding of asin and degrees (about 1e-15):
+# a turn margin ratio at most this has its arc sine below MIN_TURN_THRESHOLD
+TURN_MARGIN_SIN = math.sin(math.radians(MIN_TURN_THRESHOLD)) * (1.0 - 1e-12)
 BACK_DASH_ANGLE = 100.0  # deg, BACK_DASH_THR_ANGLE
 GOALIE_BACK_DASH_CYCLES = 15
 GOALIE_BACK_DASH_GOAL_DISTANCE = 21.0  # m
@@ -441,6 +444,20 @@ def first_within_reach(state, px, py, start, goalie):
     return MAX_CYCLE + 1
 
 
+@kernel(inline=True)
+def turn_margin(control, d):
+    """``predictTurnCycle``'s turn margin for a ball point ``d`` m away
+    (self_intercept_v13.cpp:2049-2061): max(12.5 deg, asin(max(0.5, control - 0.25) / d)),
+    the ratio capped at 1 (the search asks only for points beyond control - 0.15, where the
+    source's 180 deg for a point within the buffer cannot arise). The arc sine is taken
+    only where it may exceed 12.5 deg, beyond :data:`TURN_MARGIN_SIN`: below it the max is
+    12.5 whatever the arc sine's rounding."""
+    ratio = min(1.0, max(0.5, control - 0.25) / max(d, 1e-9))
+    if ratio <= TURN_MARGIN_SIN:
+        return MIN_TURN_THRESHOLD
+    return max(MIN_TURN_THRESHOLD, math.degrees(math.asin(ratio)))
+
+
 @kernel
 def _more_cycles(state, p, goalie, toward_goal, out, n, start, first, first_only, opp_min):
     """:func:`self_intercept`'s search from cycle ``start`` on, ``n`` rows found so far and
@@ -491,8 +508,7 @@ def _more_cycles(state, p, goalie, toward_goal, out, n, start, first, first_only
             error = abs(normalize_deg(target - body))
         margin = MIN_TURN_THRESHOLD  # enough for a ball within it: no turn, no back dash
         if error > MIN_TURN_THRESHOLD:
-            margin = max(MIN_TURN_THRESHOLD, math.degrees(math.asin(
-                min(1.0, max(0.5, control - 0.25) / max(d, 1e-9)))))
+            margin = turn_margin(control, d)
         # forward and back: the one needing fewer turns, else the one ending closer
         best_turns = -1
         best_gap = 0.0
