@@ -13,8 +13,11 @@ divided by the number of recorded cycles, so conditional components are averaged
 cycles, as in a trial; the best of ``--repeats`` loops is kept. Nested components (the
 shoot search inside the attacker) are reported inclusive, indented under their parent; the
 top-level rows add up to about the whole cycle (``step_cycle`` replayed on the same
-states). Randomness is a fixed generator, so perception's draws differ from the recording
-but follow the same distribution. With ``--baseline`` a previous checkout is profiled too,
+states). A component that reads what an earlier one computed gets it computed outside the
+timed loop: the keeper's view reads its decision's two reach cycles from the interception
+table, so "view alone" times the view on a table holding them. Randomness is a fixed
+generator, so perception's draws differ from the recording but follow the same
+distribution. With ``--baseline`` a previous checkout is profiled too,
 the two alternating in subprocesses (each with its own numba cache) so that the machine's
 load falls on both alike, and the least cost of each component over the rounds counts.
 """
@@ -107,7 +110,14 @@ except ImportError:  # a baseline from before it
     def tactical_view(seen, command, synch, see_ms):
         return 0
 try:  # the keeper's interception table, read by its decision and its view, since it exists
-    from keeperlab.kernels.intercept_table import attacker_reach, keeper_self_min, new_table
+    from keeperlab.kernels.intercept_table import (
+        OPP_MIN,
+        SELF_MIN,
+        UNKNOWN,
+        attacker_reach,
+        keeper_self_min,
+        new_table,
+    )
 
     @numba.njit
     def keeper_decides(s, rules, behaviour, command, see, synch, see_ms):
@@ -119,8 +129,23 @@ try:  # the keeper's interception table, read by its decision and its view, sinc
         return path
 
     @numba.njit
-    def view_alone(s, command, synch, see_ms):
-        return tactical_view(s, command, synch, see_ms, new_table())
+    def view_alone(s, command, synch, see_ms, table, self_min, opp_min):
+        """The view on a table that holds the decision's reaches (computed outside the timed
+        loop), as the cycle's view reads them."""
+        table[0][:] = UNKNOWN
+        table[0][SELF_MIN], table[0][OPP_MIN] = self_min, opp_min
+        return tactical_view(s, command, synch, see_ms, table)
+
+    @numba.njit
+    def view_reaches(kee, behaviours, noop):
+        """Each recorded cycle's keeper reach and attacker reach, as its decision's table
+        holds them (-1 where the keeper does not decide)."""
+        out = np.full((kee.shape[0], 2), -1, np.int64)
+        for i in range(kee.shape[0]):
+            if behaviours[i] != noop:
+                out[i, 0] = keeper_self_min(kee[i])
+                out[i, 1] = attacker_reach(kee[i])
+        return out
 except ImportError:  # a baseline from before it: each computes its own reach
     from keeperlab.kernels.keeper_actions import attacker_reach, keeper_self_min
 
@@ -132,8 +157,16 @@ except ImportError:  # a baseline from before it: each computes its own reach
         return path
 
     @numba.njit
-    def view_alone(s, command, synch, see_ms):
+    def view_alone(s, command, synch, see_ms, table, self_min, opp_min):
         return tactical_view(s, command, synch, see_ms)
+
+    @numba.njit
+    def new_table():
+        return np.zeros(4, np.int64), np.zeros((1, 1))
+
+    @numba.njit
+    def view_reaches(kee, behaviours, noop):
+        return np.full((kee.shape[0], 2), -1, np.int64)
 try:  # the cycle's work buffers, made once and passed in, since they exist
     from keeperlab.kernels.trial import new_scratch
 
@@ -281,7 +314,7 @@ def _perceive(t, rules, behaviour, rng, att, kee):
 
 @numba.njit
 def _run(code, states, true, att, kee, flags, decisions, commands, behaviours, rules, rng, low,
-         width, offsets, tiles, ranks, radix):
+         width, offsets, tiles, ranks, radix, decided_reaches):
     """One loop of component ``code`` over all recorded cycles."""
     n = states.shape[0]
     s = np.empty(states.shape[1])
@@ -294,6 +327,7 @@ def _run(code, states, true, att, kee, flags, decisions, commands, behaviours, r
     cache = np.empty((ka.SELF_PASS_MAX_DASH + ka.SELF_PASS_MAX_TURNS + 1, 2))
     obs = np.zeros(6)
     active = np.zeros(max(1, offsets.size), dtype=np.int64)
+    table = new_table()
     sink = 0.0
     for i in range(n):
         decides = flags[i, F_DECIDES]
@@ -352,7 +386,8 @@ def _run(code, states, true, att, kee, flags, decisions, commands, behaviours, r
             sink += attacker_reach(s)
         elif code == KEEPER_VIEW and HAS_VIEW and true[i, WM_SAW] > 0.0:
             sink += view_alone(kee[i], commands[i, 1], behaviours[i] == kt.BEHAVIOUR_AGENT2D,
-                               true[i, WM_SEE_MS])
+                               true[i, WM_SEE_MS], table, decided_reaches[i, 0],
+                               decided_reaches[i, 1])
         elif code == PHYSICS:
             s[:] = true[i]
             apply_command(s, ATTACKER, commands[i, 0], rng, 1.0)
@@ -394,6 +429,7 @@ def profile(keeper, episodes=300, seed=1, repeats=3):
     low, width, offsets, ranks, radix = coder.arrays()
     args_rng = np.random.default_rng(0)
     true, att, kee, flags, decisions = _perceived(states, rules, behaviours, args_rng)
+    reaches = view_reaches(kee, behaviours, kt.BEHAVIOUR_NOOP)  # untimed: the view reads them
     share = flags.mean(axis=0)
     costs = {}
     for code, _, name in ROWS:
@@ -402,7 +438,7 @@ def profile(keeper, episodes=300, seed=1, repeats=3):
             rng = np.random.default_rng(0)
             start = time.perf_counter()
             _run(code, states, true, att, kee, flags, decisions, commands, behaviours, rules, rng,
-                 low, width, offsets, coder.tiles, ranks, radix)
+                 low, width, offsets, coder.tiles, ranks, radix, reaches)
             best = min(best, time.perf_counter() - start)
         costs[name] = 1e9 * best / len(states)
     calls = {"attacker kickable": share[F_KICKABLE], "shoots": share[F_SHOOTS],
