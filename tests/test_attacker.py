@@ -281,8 +281,9 @@ def test_the_shoot_courses_reach_step_is_decided_as_calc_length_geom_series_deci
         assert att.before_length_covered(travelled, speed, length, cycle) == expected, \
             (speed, length, cycle)
         answers.add((drawn, expected))
-        near += drawn and abs(travelled - length) <= att.COVERED_MARGIN * length
-    assert len(answers) == 4 and near < 0.4 * 4000  # the logarithm for speed 0, length 0
+        near += drawn and (speed, length) != (0.0, 0.0) and \
+            abs(travelled - length) <= att.COVERED_MARGIN * length
+    assert len(answers) == 4 and near == 0  # a drawn course is decided without the logarithm
 
 
 def _self_positions_stepwise(state, ux, uy, turns, max_dashes, reserve, stop_at_edges):
