@@ -14,8 +14,9 @@ cycles, as in a trial; the best of ``--repeats`` loops is kept. Nested component
 shoot search inside the attacker) are reported inclusive, indented under their parent; the
 top-level rows add up to about the whole cycle (``step_cycle`` replayed on the same
 states). A component that reads what an earlier one computed gets it computed outside the
-timed loop: the keeper's view reads its decision's two reach cycles from the interception
-table, so "view alone" times the view on a table holding them. Randomness is a fixed
+timed loop: the keeper's view reads the reach cycles its decision left in the interception
+table, so "view alone" times the view on a table holding them (and computing those the
+decision did not need, as the cycle's view does). Randomness is a fixed
 generator, so perception's draws differ from the recording but follow the same
 distribution. With ``--baseline`` a previous checkout is profiled too,
 the two alternating in subprocesses (each with its own numba cache) so that the machine's
@@ -137,14 +138,18 @@ try:  # the keeper's interception table, read by its decision and its view, sinc
         return tactical_view(s, command, synch, see_ms, table)
 
     @numba.njit
-    def view_reaches(kee, behaviours, noop):
-        """Each recorded cycle's keeper reach and attacker reach, as its decision's table
-        holds them (-1 where the keeper does not decide)."""
-        out = np.full((kee.shape[0], 2), -1, np.int64)
+    def view_reaches(kee, rules, behaviours):
+        """Each recorded cycle's keeper reach and attacker reach as its decision leaves them
+        in the table (UNKNOWN where it needed none: the view then computes it, as in the
+        cycle)."""
+        out = np.empty((kee.shape[0], 2), np.int64)
+        s = np.empty(kee.shape[1])
+        command = np.zeros(3)
         for i in range(kee.shape[0]):
-            if behaviours[i] != noop:
-                out[i, 0] = keeper_self_min(kee[i])
-                out[i, 1] = attacker_reach(kee[i])
+            s[:] = kee[i]
+            table = new_table()
+            kt.keeper_command(s, rules, behaviours[i], command, table)
+            out[i, 0], out[i, 1] = table[0][SELF_MIN], table[0][OPP_MIN]
         return out
 except ImportError:  # a baseline from before it: each computes its own reach
     from keeperlab.kernels.keeper_actions import attacker_reach, keeper_self_min
@@ -165,7 +170,7 @@ except ImportError:  # a baseline from before it: each computes its own reach
         return np.zeros(4, np.int64), np.zeros((1, 1))
 
     @numba.njit
-    def view_reaches(kee, behaviours, noop):
+    def view_reaches(kee, rules, behaviours):
         return np.full((kee.shape[0], 2), -1, np.int64)
 try:  # the cycle's work buffers, made once and passed in, since they exist
     from keeperlab.kernels.trial import new_scratch
@@ -429,7 +434,7 @@ def profile(keeper, episodes=300, seed=1, repeats=3):
     low, width, offsets, ranks, radix = coder.arrays()
     args_rng = np.random.default_rng(0)
     true, att, kee, flags, decisions = _perceived(states, rules, behaviours, args_rng)
-    reaches = view_reaches(kee, behaviours, kt.BEHAVIOUR_NOOP)  # untimed: the view reads them
+    reaches = view_reaches(kee, rules, behaviours)  # untimed: the view reads them
     share = flags.mean(axis=0)
     costs = {}
     for code, _, name in ROWS:
