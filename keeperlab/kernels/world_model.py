@@ -271,16 +271,12 @@ def update_beliefs(state, cycle, synch, world_rng):
     a = ATTACKER
     att_d = norm(state[a + PX] - kx, state[a + PY] - ky)
     seen_attacker = see and att_d <= VISIBLE_DISTANCE
-    att_dir = math.nan  # taken where the cone test needs it, else for the seen position
-    if see and not seen_attacker and in_view:
-        if width == WIDE:
-            seen_attacker = True
-        else:
-            att_dir = direction_deg(state[a + PX] - kx, state[a + PY] - ky)
-            seen_attacker = abs(normalize_deg(att_dir - ball_dir)) < 0.5 * cone
+    att_dir = 0.0  # taken where the cone test or the seen position needs it
+    if seen_attacker or (see and in_view):
+        att_dir = direction_deg(state[a + PX] - kx, state[a + PY] - ky)
+        if not seen_attacker:
+            seen_attacker = width == WIDE or abs(normalize_deg(att_dir - ball_dir)) < 0.5 * cone
     if seen_attacker:
-        if math.isnan(att_dir):
-            att_dir = direction_deg(state[a + PX] - kx, state[a + PY] - ky)
         ax, ay = seen_position_at(kx, ky, state[a + PX], state[a + PY], att_d, att_dir)
         if att_d < VELOCITY_NEAR:
             vx, vy = _seen_velocity(kx, ky, state[k + PVX], state[k + PVY], state[a + PX],
