@@ -3,8 +3,12 @@ numba's cache folder (``kernels/jit.py`` confines its cache to keeperlab's kerne
 
 import json
 import os
+import shutil
 import subprocess
 import sys
+from pathlib import Path
+
+PACKAGE = Path(__file__).resolve().parent.parent / "keeperlab"
 
 
 def run_python(code, **env):
@@ -43,3 +47,29 @@ def test_kernels_cache_in_their_own_folder_and_leave_numbas_setting_alone(tmp_pa
     assert os.path.dirname(result["keeperlab"]) == str(tmp_path)
     assert result["kernel"].startswith(result["keeperlab"] + os.sep)
     assert any(name.endswith(".nbi") for name in os.listdir(result["kernel"]))
+
+
+def test_two_installations_of_the_same_code_share_one_compile(tmp_path):
+    """A second copy of the package (another tox environment, a wheel beside a checkout),
+    its files newer than the first's, loads the kernels the first compiled."""
+    cache = tmp_path / "cache"
+    code = ("import json, keeperlab\n"
+            "from keeperlab.kernels import geometry\n"
+            "geometry.norm(3.0, 4.0)\n"
+            "stats = geometry.norm.stats\n"
+            "print(json.dumps({'package': keeperlab.__file__, 'path': stats.cache_path,\n"
+            "                  'hits': sum(stats.cache_hits.values()),\n"
+            "                  'misses': sum(stats.cache_misses.values())}))")
+    runs = []
+    for name in ("first", "second"):
+        # shutil.copy, not copy2: each copy's files get their own (later) times
+        shutil.copytree(PACKAGE, tmp_path / name / "keeperlab", copy_function=shutil.copy,
+                        ignore=shutil.ignore_patterns("__pycache__"))
+        runs.append(run_python(code, NUMBA_CACHE_DIR=str(cache),
+                               PYTHONPATH=str(tmp_path / name)))
+    first, second = runs
+    assert first["package"].startswith(str(tmp_path / "first"))
+    assert second["package"].startswith(str(tmp_path / "second"))
+    assert (first["hits"], first["misses"]) == (0, 1)
+    assert (second["hits"], second["misses"]) == (1, 0)
+    assert first["path"] == second["path"]

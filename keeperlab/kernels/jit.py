@@ -6,6 +6,15 @@ time. So the cache lives in a folder named by a fingerprint of all kernel source
 constants and the numba version: any edit to any of them starts a fresh cache. The base
 folder is ``$NUMBA_CACHE_DIR`` when set, else ``~/.cache/keeperlab/numba``.
 
+The folder is the same for every installation of the same code. It is not named by where the
+sources lie, as numba's own locators name theirs, and a kernel file's freshness stamp is a
+hash of its contents, not its modification time, as numba's own stamp was until its latest
+versions (a copy of the package is a new file with the same contents). numba keys each cached
+overload by the function's bytecode, its argument types and the machine
+(``Cache._index_key``), so tox's test and reproduce environments, each with its own copy of
+the package, load what the other compiled (the README's two commands compile once between
+them), and so does a checkout beside its wheel.
+
 The folder is keeperlab's alone: numba has no public way to give one library its own cache
 folder (its ``NUMBA_CACHE_DIR``, ``numba.config.CACHE_DIR``, is one setting for every numba
 user in the process; numba issue #9350), so :func:`kernel` gives each keeperlab dispatcher a
@@ -24,6 +33,7 @@ a constant argument to type (none indexes a tuple or sizes a type with one), and
 fingerprint says the results are the same.
 """
 
+import functools
 import hashlib
 import os
 from pathlib import Path
@@ -55,14 +65,26 @@ def cache_dir():
 CACHE_DIR = cache_dir()
 
 
+@functools.cache
+def _contents_digest(path, mtime_ns, size):
+    """sha256 of a file's contents, read once per version of the file (its time and size)."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
 class _KernelLocator(caching._SourceFileBackedLocatorMixin, caching._CacheLocator):
     """numba's cache locator for keeperlab's kernels: one subfolder of CACHE_DIR per source
-    folder, as numba's own NUMBA_CACHE_DIR locator lays it out."""
+    folder, named by the folder's name alone (numba's own NUMBA_CACHE_DIR locator adds a hash
+    of its absolute path), so that every installation of the same code shares it."""
 
     def __init__(self, py_func, py_file):
         self._py_file = py_file
         self._lineno = py_func.__code__.co_firstlineno
-        self._cache_path = os.path.join(CACHE_DIR, self.get_suitable_cache_subpath(py_file))
+        folder = os.path.basename(os.path.dirname(os.path.abspath(py_file)))  # "kernels"
+        self._cache_path = os.path.join(CACHE_DIR, folder)
+
+    def get_source_stamp(self):
+        st = os.stat(self._py_file)
+        return _contents_digest(self._py_file, st.st_mtime_ns, st.st_size)
 
     def get_cache_path(self):
         return self._cache_path
