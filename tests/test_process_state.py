@@ -1,5 +1,6 @@
 """Importing and using keeperlab changes no process-wide state: not matplotlib's backend, not
-numba's cache folder (``kernels/jit.py`` confines its cache to keeperlab's kernels)."""
+numba's cache folder (``kernels/jit.py`` confines its cache to keeperlab's kernels). And that
+cache is one for every installation of the same code."""
 
 import json
 import os
