@@ -252,10 +252,47 @@ def test_the_goalie_test_predicts_turns_only_where_their_number_decides(kickable
             ux, uy = (52.5 - state[S.BX]) / length, (ty - state[S.BY]) / length
             for speed in np.arange(1.5, 3.01, 0.3):
                 args = (state, A, ux, uy, speed, length, bux, buy, turns_max)
-                bounded = att.goalie_catch_with(*args, True)
-                assert bounded == att.goalie_catch_with(*args, False)
-                verdicts.add(bounded)
+                bounded = att.goalie_catch_with(*args, True, 0)
+                assert bounded == att.goalie_catch_with(*args, False, 0)
+                verdicts.add(bounded[0])
     assert verdicts == {0, 1, 2}
+
+
+def test_the_goalie_test_gives_its_walk_s_verdict_whatever_cycle_it_probes_first(
+        kickable_states):
+    # the shoot search tests first the cycle that caught its last course: from any probe,
+    # before, inside or past the course's cycles, the verdict is the walk's from the first
+    # cycle, and a catch names the walk's cycle or the probe
+    rng = np.random.default_rng(13)
+    states = [s.copy() for s in kickable_states[::4]]
+    for _ in range(200):
+        bx, by = rng.uniform(25.0, 48.0), rng.uniform(-15.0, 15.0)
+        state = make_state(ball=(bx, by), attacker=(bx - 0.5, by, 0.0),
+                           keeper=(rng.uniform(40.0, 52.5), rng.uniform(-8.0, 8.0),
+                                   rng.uniform(-180.0, 180.0)),
+                           keeper_vel=(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)))
+        state[S.AK_POS_COUNT] = rng.integers(0, 4)
+        state[S.AK_BODY_COUNT] = rng.choice([0.0, 1.0, 2.0])
+        states.append(state)
+    probed_catches = caught_later = 0
+    for state in states:
+        bux, buy = att.unit_deg(state[S.KEEPER + S.BODY])
+        turns_max = att.goalie_turns_max(state)
+        for ty in att.shoot_targets_y(state)[::4]:
+            length = math.hypot(52.5 - state[S.BX], ty - state[S.BY])
+            ux, uy = (52.5 - state[S.BX]) / length, (ty - state[S.BY]) / length
+            for speed in (1.5, 2.1, 3.0):
+                args = (state, A, ux, uy, speed, length, bux, buy, turns_max, True)
+                walked, first = att.goalie_catch_with(*args, 0)
+                assert (first >= 1) == (walked == 2)
+                for probe in range(0, 30):
+                    verdict, cycle = att.goalie_catch_with(*args, probe)
+                    assert verdict == walked
+                    if verdict == 2:
+                        assert cycle in (first, probe)
+                        probed_catches += cycle == probe != first
+                        caught_later += probe > first
+    assert probed_catches > 100 and caught_later > 100
 
 
 def _length_cases(rng):

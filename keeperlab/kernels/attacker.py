@@ -291,87 +291,113 @@ def goalie_catch_along(state, p, ux, uy, speed, length):
     left out of (the shoot generator tests that once per target, not once per speed)."""
     bux, buy = unit_deg(state[KEEPER + BODY])
     return goalie_catch_with(state, p, ux, uy, speed, length, bux, buy,
-                             goalie_turns_max(state), True)
+                             goalie_turns_max(state), True, 0)[0]
 
 
 @kernel(inline=True)
-def goalie_catch_with(state, p, ux, uy, speed, length, bux, buy, turns_max, bounded):
+def goalie_catch_with(state, p, ux, uy, speed, length, bux, buy, turns_max, bounded, probe):
     """:func:`goalie_catch_along` given the goalie's body as a unit vector (bux, buy) and
-    :func:`goalie_turns_max`, which a search computes once for all its courses.
+    :func:`goalie_turns_max`, which a search computes once for all its courses: (verdict,
+    the cycle that caught the ball, 0 when none did).
 
     With ``bounded``, the goalie's turns are predicted (an atan2, an asin and a loop) only
     where the verdict of the cycle needs their number: the turns are none, or at least one,
     or at most ``turns_max``, and the steps they give rise with them, so where the fewest and
     the most possible give the same verdict, it is the verdict
     (:func:`.intercept.no_turn_verdict` tells none from some). Without ``bounded`` every
-    turn count is predicted: the same result, which the tests compare."""
+    turn count is predicted: the same result, which the tests compare.
+
+    ``probe`` is a cycle to test first (the cycle that caught the search's last course; 0
+    for none): the verdict is 2 as soon as any cycle of the course catches the ball, and a
+    probe the course reaches lies within the cycles the walk from the first one visits (the
+    ball's travel and, along a course away from the goal line, its x only grow with the
+    cycle), so a catch there is the walk's verdict without the cycles before it."""
     k = KEEPER
     gx = state[k + PX] - state[BX]
     gy = state[k + PY] - state[BY]
     along = gx * ux + gy * uy
     if along < -1.0:
-        return 0  # FieldAnalyzer::estimate_min_reach_cycle: behind the start
+        return 0, 0  # FieldAnalyzer::estimate_min_reach_cycle: behind the start
     min_cycle = max(1, int(math.floor(abs(-gx * uy + gy * ux) / PLAYER_REAL_SPEED_MAX)))
     noise = SHOOT_GOALIE_SEEN_NOISE * norm(state[k + PX] - state[p + PX],
                                            state[k + PY] - state[p + PY])
-    gvx = state[k + PVX]
-    gvy = state[k + PVY]
-    gspeed = norm(gvx, gvy)
     pos_count = max(0.0, state[AK_POS_COUNT])  # cycles since the attacker saw the goalie
-    turns_known = state[AK_BODY_COUNT] <= 1.0  # else no turn is predicted
+    if probe >= min_cycle and (ux >= 0.0 or state[BX] <= PITCH_HALF_LENGTH) and \
+            _goalie_catch_in(state, probe, ux, uy, speed, length, noise, pos_count, bux, buy,
+                             turns_max, bounded, False) == 2:
+        return 2, probe
     maybe = 0
     # up to the cycle the ball covers the course (calc_length_geom_series, rounded up)
     for cycle in range(min_cycle, NEVER_COVERED):
-        travelled = speed * ball_travel_factor(cycle)
-        if not before_length_covered(travelled, speed, length, cycle):
+        verdict = _goalie_catch_in(state, cycle, ux, uy, speed, length, noise, pos_count, bux,
+                                   buy, turns_max, bounded, maybe == 0)
+        if verdict < 0:
             break
-        bx = state[BX] + ux * travelled
-        by = state[BY] + uy * travelled
-        if bx > PITCH_HALF_LENGTH:
-            break
-        in_area = bx > PENALTY_AREA_X and abs(by) < PENALTY_AREA_HALF_WIDTH
-        control = CATCHABLE_REACH if in_area else KICKABLE_AREA
-        f = player_travel_factor(cycle)
-        ix = state[k + PX] + gvx * f
-        iy = state[k + PY] + gvy * f
-        seen_dist = norm(bx - ix, by - iy)
-        target_dist = seen_dist
-        if in_area:
-            target_dist -= noise
-        if target_dist - control - SHOOT_GOALIE_BUFFER < 0.001:
-            return 2
-        dash_dist = target_dist
-        if cycle > 1:
-            dash_dist = (dash_dist - SHOOT_GOALIE_DASH_CONTROL * control) * 0.999
-        n_dash = cycles_to_reach_distance(dash_dist)
-        if n_dash > cycle + pos_count:
-            continue
-        if in_area:
-            bonus = min(pos_count, SHOOT_GOALIE_AREA_BONUS_MAX)
-        else:
-            bonus = min(max(0.0, pos_count - 1.0), 1.0) - 1.0
-        caught_by = cycle + bonus
-        maybe_by = cycle + pos_count + 1 if in_area and maybe == 0 else -1.0  # -1: not asked
-        fewest = most = 0
-        if turns_known:
-            verdict = -1
-            if bounded:
-                verdict = no_turn_verdict(bux, buy, bx - ix, by - iy, seen_dist, target_dist,
-                                          control + 0.1, TURN_MARGIN_MIN_COS)
-            if verdict != 1:
-                fewest, most = (1 if verdict == 0 else 0), turns_max
-                low, high = _turn_steps(n_dash, fewest), _turn_steps(n_dash, most)
-                if verdict < 0 or (low <= caught_by) != (high <= caught_by) or \
-                        (low <= maybe_by) != (high <= maybe_by):
-                    fewest = most = predict_player_turn_cycle(
-                        state[k + BODY], gspeed, target_dist, direction_deg(bx - ix, by - iy),
-                        control + 0.1, True)
-        n_step = _turn_steps(n_dash, most)
-        if n_step <= caught_by:
-            return 2
-        if n_step <= maybe_by:
+        if verdict == 2:
+            return 2, cycle
+        if verdict == 1:
             maybe = 1
-    return maybe
+    return maybe, 0
+
+
+@kernel(inline=True)
+def _goalie_catch_in(state, cycle, ux, uy, speed, length, noise, pos_count, bux, buy,
+                     turns_max, bounded, ask_maybe):
+    """One cycle of :func:`goalie_catch_with`'s walk: -1 when the ball has covered the
+    course by then or crossed the goal line, 2 when the goalie catches it in that cycle, 1
+    when it may (asked only with ``ask_maybe``), else 0. ``noise``: the goalie's seeing
+    noise (m), ``pos_count``: the cycles since the attacker saw it."""
+    travelled = speed * ball_travel_factor(cycle)
+    if not before_length_covered(travelled, speed, length, cycle):
+        return -1
+    bx = state[BX] + ux * travelled
+    by = state[BY] + uy * travelled
+    if bx > PITCH_HALF_LENGTH:
+        return -1
+    k = KEEPER
+    in_area = bx > PENALTY_AREA_X and abs(by) < PENALTY_AREA_HALF_WIDTH
+    control = CATCHABLE_REACH if in_area else KICKABLE_AREA
+    f = player_travel_factor(cycle)
+    ix = state[k + PX] + state[k + PVX] * f
+    iy = state[k + PY] + state[k + PVY] * f
+    seen_dist = norm(bx - ix, by - iy)
+    target_dist = seen_dist
+    if in_area:
+        target_dist -= noise
+    if target_dist - control - SHOOT_GOALIE_BUFFER < 0.001:
+        return 2
+    dash_dist = target_dist
+    if cycle > 1:
+        dash_dist = (dash_dist - SHOOT_GOALIE_DASH_CONTROL * control) * 0.999
+    n_dash = cycles_to_reach_distance(dash_dist)
+    if n_dash > cycle + pos_count:
+        return 0
+    if in_area:
+        bonus = min(pos_count, SHOOT_GOALIE_AREA_BONUS_MAX)
+    else:
+        bonus = min(max(0.0, pos_count - 1.0), 1.0) - 1.0
+    caught_by = cycle + bonus
+    maybe_by = cycle + pos_count + 1 if in_area and ask_maybe else -1.0  # -1: not asked
+    most = 0
+    if state[AK_BODY_COUNT] <= 1.0:  # else no turn is predicted
+        verdict = -1
+        if bounded:
+            verdict = no_turn_verdict(bux, buy, bx - ix, by - iy, seen_dist, target_dist,
+                                      control + 0.1, TURN_MARGIN_MIN_COS)
+        if verdict != 1:
+            fewest, most = (1 if verdict == 0 else 0), turns_max
+            low, high = _turn_steps(n_dash, fewest), _turn_steps(n_dash, most)
+            if verdict < 0 or (low <= caught_by) != (high <= caught_by) or \
+                    (low <= maybe_by) != (high <= maybe_by):
+                most = predict_player_turn_cycle(
+                    state[k + BODY], norm(state[k + PVX], state[k + PVY]), target_dist,
+                    direction_deg(bx - ix, by - iy), control + 0.1, True)
+    n_step = _turn_steps(n_dash, most)
+    if n_step <= caught_by:
+        return 2
+    if n_step <= maybe_by:
+        return 1
+    return 0
 
 
 @kernel
@@ -507,6 +533,7 @@ def best_shot_from(state, p, one_step_speed):
     best_ty = 0.0
     best_speed = 0.0
     best_one = 0.0
+    probe = 0  # the cycle that caught the last course: the next course's first test
     for j in range(SHOOT_TARGETS):
         i = order[j]
         if bounds[i] < best:
@@ -527,8 +554,12 @@ def best_shot_from(state, p, one_step_speed):
         while True:
             if speed > one + 0.001 and late_bound < best:
                 break
-            reach = 0 if ignored else goalie_catch_with(state, p, ux, uy, speed, length, bux,
-                                                         buy, turns_max, True)
+            reach = 0
+            if not ignored:
+                reach, caught_in = goalie_catch_with(state, p, ux, uy, speed, length, bux, buy,
+                                                     turns_max, True, probe)
+                if reach == 2:
+                    probe = caught_in
             if reach < 2:
                 never = reach == 0
                 score = 1.0 + 100.0  # no field opponent in 1v1 reaches it
