@@ -310,8 +310,10 @@ def goalie_catch_with(state, p, ux, uy, speed, length, bux, buy, turns_max, boun
     ``probe`` is a cycle to test first (the cycle that caught the search's last course; 0
     for none): the verdict is 2 as soon as any cycle of the course catches the ball, and a
     probe the course reaches lies within the cycles the walk from the first one visits (the
-    ball's travel and, along a course away from the goal line, its x only grow with the
-    cycle), so a catch there is the walk's verdict without the cycles before it."""
+    walk stops at the first cycle whose ball has covered the course or crossed the goal
+    line; the ball's travel grows with the cycle, its x too where ux >= 0, and otherwise
+    stays at most its start's, which the probe asks to lie inside the line), so a catch
+    there is the walk's verdict without the cycles before it."""
     k = KEEPER
     gx = state[k + PX] - state[BX]
     gy = state[k + PY] - state[BY]
