@@ -229,27 +229,40 @@ def test_the_no_turn_verdicts_agree_with_the_turn_predictions():
             _player_intercept_turns(body, dx, dy, control), (body, control, dx, dy)
 
 
-def test_the_goalie_test_predicts_turns_only_where_their_number_decides(kickable_states):
-    # every shoot course of the recorded states and of random ones near the goal, the goalie
-    # body seen or not, seen 0-3 cycles ago: the bounded test gives the full one's answer
-    rng = np.random.default_rng(12)
+def _goalie_test_states(kickable_states, seed, count):
+    """Every fourth recorded kickable state and ``count`` random ones near the goal, the
+    goalie's body seen or not, the goalie seen 0-3 cycles ago."""
+    rng = np.random.default_rng(seed)
     states = [s.copy() for s in kickable_states[::4]]
-    for _ in range(300):
+    for _ in range(count):
         bx, by = rng.uniform(25.0, 48.0), rng.uniform(-15.0, 15.0)
         state = make_state(ball=(bx, by), attacker=(bx - 0.5, by, 0.0),
-                           keeper=(rng.uniform(42.0, 52.5), rng.uniform(-8.0, 8.0),
+                           keeper=(rng.uniform(40.0, 52.5), rng.uniform(-8.0, 8.0),
                                    rng.uniform(-180.0, 180.0)),
                            keeper_vel=(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)))
         state[S.AK_POS_COUNT] = rng.integers(0, 4)
         state[S.AK_BODY_COUNT] = rng.choice([0.0, 1.0, 2.0])
         states.append(state)
+    return states
+
+
+def _goalie_test_courses(state, every):
+    """(ux, uy, length, bux, buy, turns_max) of every ``every``-th shoot target of ``state``:
+    the course's unit vector and length, the goalie's body's unit vector and most turns."""
+    bux, buy = att.unit_deg(state[S.KEEPER + S.BODY])
+    turns_max = att.goalie_turns_max(state)
+    for ty in att.shoot_targets_y(state)[::every]:
+        length = math.hypot(52.5 - state[S.BX], ty - state[S.BY])
+        ux, uy = (52.5 - state[S.BX]) / length, (ty - state[S.BY]) / length
+        yield ux, uy, length, bux, buy, turns_max
+
+
+def test_the_goalie_test_predicts_turns_only_where_their_number_decides(kickable_states):
+    # every shoot course of the recorded states and of random ones near the goal: the
+    # bounded test gives the full one's answer
     verdicts = set()
-    for state in states:
-        bux, buy = att.unit_deg(state[S.KEEPER + S.BODY])
-        turns_max = att.goalie_turns_max(state)
-        for ty in att.shoot_targets_y(state)[::3]:
-            length = math.hypot(52.5 - state[S.BX], ty - state[S.BY])
-            ux, uy = (52.5 - state[S.BX]) / length, (ty - state[S.BY]) / length
+    for state in _goalie_test_states(kickable_states, 12, 300):
+        for ux, uy, length, bux, buy, turns_max in _goalie_test_courses(state, 3):
             for speed in np.arange(1.5, 3.01, 0.3):
                 args = (state, A, ux, uy, speed, length, bux, buy, turns_max)
                 bounded = att.goalie_catch_with(*args, True, 0)
@@ -263,24 +276,9 @@ def test_the_goalie_test_gives_its_walk_s_verdict_whatever_cycle_it_probes_first
     # the shoot search tests first the cycle that caught its last course: from any probe,
     # before, inside or past the course's cycles, the verdict is the walk's from the first
     # cycle, and a catch names the walk's cycle or the probe
-    rng = np.random.default_rng(13)
-    states = [s.copy() for s in kickable_states[::4]]
-    for _ in range(200):
-        bx, by = rng.uniform(25.0, 48.0), rng.uniform(-15.0, 15.0)
-        state = make_state(ball=(bx, by), attacker=(bx - 0.5, by, 0.0),
-                           keeper=(rng.uniform(40.0, 52.5), rng.uniform(-8.0, 8.0),
-                                   rng.uniform(-180.0, 180.0)),
-                           keeper_vel=(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)))
-        state[S.AK_POS_COUNT] = rng.integers(0, 4)
-        state[S.AK_BODY_COUNT] = rng.choice([0.0, 1.0, 2.0])
-        states.append(state)
     probed_catches = caught_later = 0
-    for state in states:
-        bux, buy = att.unit_deg(state[S.KEEPER + S.BODY])
-        turns_max = att.goalie_turns_max(state)
-        for ty in att.shoot_targets_y(state)[::4]:
-            length = math.hypot(52.5 - state[S.BX], ty - state[S.BY])
-            ux, uy = (52.5 - state[S.BX]) / length, (ty - state[S.BY]) / length
+    for state in _goalie_test_states(kickable_states, 13, 200):
+        for ux, uy, length, bux, buy, turns_max in _goalie_test_courses(state, 4):
             for speed in (1.5, 2.1, 3.0):
                 args = (state, A, ux, uy, speed, length, bux, buy, turns_max, True)
                 walked, first = att.goalie_catch_with(*args, 0)
