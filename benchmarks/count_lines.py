@@ -1,7 +1,9 @@
 """How often each line of chosen kernels runs in simulated trials: the counts behind the
 bounds of the searches (how many candidates a search visits, how many of its tests end
 which way). The kernels run as plain Python (``NUMBA_DISABLE_JIT=1``, set here before
-keeperlab is imported), so the counts are the compiled code's, at about 1/300 of its speed.
+keeperlab is imported): the same trials as the compiled code's (20 Agent2D trials of seed 3
+end after the same cycles with the same outcomes either way), at a small fraction of its
+speed (those 20 trials in about 4 s with one kernel traced).
 
     python benchmarks/count_lines.py --episodes 20 attacker:self_passes_within \\
         intercept:player_reach_cycle_with
