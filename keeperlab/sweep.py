@@ -11,6 +11,13 @@ settings and the code (:func:`code_fingerprint`), written atomically as soon as 
 finishes. A rerun skips the points already there, so a changed simulator or learner recomputes
 every point; a file that cannot be read, or whose recorded key does not match its name, is
 reported and never reused.
+
+With an executor, the points go out in jobs worth about :data:`JOB_EPISODES` simulated
+episodes each (a Sarsa point, whose training alone is hundreds of episodes, is a job of its
+own): an executor's task has a cost of its own (about 2 ms on a local Dask cluster of two
+workers, measured in ``benchmarks/README.md``), a tenth of a 50-episode experiment. A job's
+rows are stored as it returns, so a run killed mid-way loses at most the jobs in flight. Fewer
+episodes a job spread a small sweep over more workers; more leave less to the executor.
 """
 
 import hashlib
@@ -24,6 +31,7 @@ import numpy as np
 import pandas as pd
 
 from . import __version__
+from .checks import check_int
 from .convergence import Convergence
 from .experiments import (
     SARSA,
@@ -48,6 +56,9 @@ HELD_RANDOM_AXES = ("decision_interval",)  # the random keeper holding its choic
 # are in source_fingerprint)
 CODE_MODULES = ("sarsa.py", "tilecoding.py", "simulator.py", "rules.py", "experiments.py",
                 "sweep.py")
+# simulated episodes a job of the executor holds (about 70 ms of one core at the simulator's
+# speed of 2026-12): the executor's cost per task is then a few % of the job's
+JOB_EPISODES = 200
 
 
 def code_fingerprint():
@@ -200,8 +211,28 @@ def run_point(sweep, point):
 
 
 def _job(args):
-    sweep, point = args
-    return point, run_point(sweep, point)
+    sweep, points = args
+    return [(point, run_point(sweep, point)) for point in points]
+
+
+def jobs(points, episodes, job_episodes=JOB_EPISODES):
+    """The jobs (tuples of points) that run ``points``: each Sarsa point alone, the others in
+    their order, ``episodes`` each, in jobs of at least ``job_episodes`` episodes (the last
+    perhaps fewer)."""
+    job_episodes = check_int("job_episodes", job_episodes, 1)
+    cut, job, size = [], [], 0
+    for point in points:
+        if point.strategy == SARSA:
+            cut.append((point,))
+            continue
+        job.append(point)
+        size += episodes
+        if size >= job_episodes:
+            cut.append(tuple(job))
+            job, size = [], 0
+    if job:
+        cut.append(tuple(job))
+    return cut
 
 
 class ResultStore:
@@ -266,14 +297,17 @@ class SweepResult:
     reused: int
 
 
-def run_sweep(points, sweep=Sweep(), store=None, executor=None, progress=False):
+def run_sweep(points, sweep=Sweep(), store=None, executor=None, progress=False,
+              job_episodes=JOB_EPISODES):
     """Run the points not yet in ``store`` (a folder or ResultStore; None keeps nothing),
-    saving each as it finishes; returns all rows in the order of ``points``."""
+    saving each as it finishes (with an executor, as its job returns: :func:`jobs` of
+    ``job_episodes``); returns all rows in the order of ``points``."""
     if not isinstance(sweep, Sweep):
         raise ValueError(f"sweep must be a Sweep, got {type(sweep).__name__}")
     if executor is not None and not isinstance(executor, Executor):
         raise ValueError(f"executor must be a concurrent.futures.Executor or None, "
                          f"got {type(executor).__name__}")
+    job_episodes = check_int("job_episodes", job_episodes, 1)
     points = list(points)
     if store is not None and not isinstance(store, ResultStore):
         store = ResultStore(store)
@@ -291,10 +325,11 @@ def run_sweep(points, sweep=Sweep(), store=None, executor=None, progress=False):
     reused = len(rows)
     bar = _progress(len(todo), progress)
     if executor is None:
-        finished = (_job((sweep, p)) for p in todo)
+        finished = ((p, run_point(sweep, p)) for p in todo)
     else:
-        futures = [executor.submit(_job, (sweep, p)) for p in todo]
-        finished = (f.result() for f in as_completed(futures))
+        futures = [executor.submit(_job, (sweep, job))
+                   for job in jobs(todo, sweep.episodes, job_episodes)]
+        finished = (row for f in as_completed(futures) for row in f.result())
     for point, row in finished:
         if store is not None:
             store.save(sweep.key(point), row)

@@ -11,7 +11,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 import pytest
 
-from keeperlab.sweep import ResultStore, StoreError, Sweep, grid, run_sweep
+from keeperlab.sweep import ResultStore, StoreError, Sweep, grid, jobs, run_sweep
 
 SWEEP = Sweep(episodes=4, master_seed=5)
 
@@ -27,15 +27,41 @@ def test_grid_multiplies_only_sarsa_points():
         (("alpha", 0.1), ("lam", 0.5)), (("alpha", 0.2), ("lam", 0.5))}
 
 
-def test_process_pool_and_dask_match_serial():
+def test_jobs_hold_each_sarsa_point_alone_and_the_others_by_their_episodes():
+    points = grid(["agent2d", "sarsa", "random"], 3)
+    cut = jobs(points, episodes=50, job_episodes=120)
+    assert [p for job in cut for p in job if p.strategy != "sarsa"] == \
+        [p for p in points if p.strategy != "sarsa"]
+    assert [job for job in cut if job[0].strategy == "sarsa"] == \
+        [(p,) for p in points if p.strategy == "sarsa"]
+    assert [len(job) for job in cut if job[0].strategy != "sarsa"] == [3, 3]
+    assert [len(job) for job in jobs(points[:4], episodes=50, job_episodes=1)] == [1] * 4
+    for bad in (0, 2.5, True):
+        with pytest.raises(ValueError, match="job_episodes must be a positive integer"):
+            run_sweep(points[:1], SWEEP, executor=None, job_episodes=bad)
+
+
+@pytest.mark.parametrize("job_episodes", [4, 8, 1000])  # a point, two, all eight a job
+def test_process_pool_and_dask_match_serial(job_episodes):
     distributed = pytest.importorskip("distributed")
     serial = run_sweep(small_points(), SWEEP).table
     with ProcessPoolExecutor(2) as pool:
-        assert run_sweep(small_points(), SWEEP, executor=pool).table.equals(serial)
+        parallel = run_sweep(small_points(), SWEEP, executor=pool, job_episodes=job_episodes)
+        assert parallel.table.equals(serial)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
-        assert run_sweep(small_points(), SWEEP, executor=client.get_executor()).table.equals(serial)
+        dask = run_sweep(small_points(), SWEEP, executor=client.get_executor(),
+                         job_episodes=job_episodes)
+        assert dask.table.equals(serial)
+
+
+def test_a_pool_stores_every_point_of_its_jobs(tmp_path):
+    with ProcessPoolExecutor(2) as pool:
+        first = run_sweep(small_points(), SWEEP, store=tmp_path, executor=pool, job_episodes=12)
+    assert (first.computed, len(list(tmp_path.glob("*.json")))) == (8, 8)
+    again = run_sweep(small_points(), SWEEP, store=tmp_path)
+    assert (again.computed, again.reused) == (0, 8) and again.table.equals(first.table)
 
 
 def test_rerun_reuses_the_store(tmp_path):
@@ -94,3 +120,15 @@ def test_another_code_version_is_not_reused(tmp_path, monkeypatch):
     store.save(key, {"x": 1})
     monkeypatch.setattr("keeperlab.sweep.CODE_FINGERPRINT", "another-version")
     assert store.load(SWEEP.key(point)) is None  # another file name: computed afresh
+
+
+def test_the_command_line_sends_jobs_of_the_episodes_asked_for(keeperlab_cli, tmp_path):
+    args = ("sweep", "--strategies", "move", "--experiments", "4", "--episodes", "3",
+            "--store", str(tmp_path / "store"), "--workers", "2", "--json")
+    run = keeperlab_cli(*args, "--job-episodes", "0")
+    assert run.returncode != 0 and "--job-episodes" in run.stderr
+    run = keeperlab_cli(*args, "--job-episodes", "6")
+    assert run.returncode == 0, run.stderr
+    assert json.loads(run.stdout)["computed"] == 4
+    again = run_sweep(grid(["move"], 4), Sweep(episodes=3, master_seed=0), store=tmp_path / "store")
+    assert again.reused == 4
