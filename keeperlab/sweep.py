@@ -14,10 +14,11 @@ reported and never reused.
 
 With an executor, the points go out in jobs worth about :data:`JOB_EPISODES` simulated
 episodes each (a Sarsa point, whose training alone is hundreds of episodes, is a job of its
-own): an executor's task has a cost of its own (about 2 ms on a local Dask cluster of two
-workers, measured in ``benchmarks/README.md``), a tenth of a 50-episode experiment. A job's
-rows are stored as it returns, so a run killed mid-way loses at most the jobs in flight. Fewer
-episodes a job spread a small sweep over more workers; more leave less to the executor.
+own): an executor's task has a cost of its own, and on a local Dask cluster of two workers
+400 points of 50 episodes took 5.1 s a point a task against 4.1 s in jobs
+(``benchmarks/README.md``). A job's rows are stored as it returns, so a run killed mid-way
+loses at most the jobs in flight. Fewer episodes a job spread a small sweep over more workers;
+more leave less to the executor.
 """
 
 import hashlib
