@@ -41,19 +41,20 @@ def test_jobs_hold_each_sarsa_point_alone_and_the_others_by_their_episodes():
             run_sweep(points[:1], SWEEP, executor=None, job_episodes=bad)
 
 
-@pytest.mark.parametrize("job_episodes", [4, 8, 1000])  # a point, two, all eight a job
-def test_process_pool_and_dask_match_serial(job_episodes):
+def test_process_pool_and_dask_match_serial():
     distributed = pytest.importorskip("distributed")
     serial = run_sweep(small_points(), SWEEP).table
+    sizes = (4, 8, 1000)  # episodes a job: a point, two, all eight
     with ProcessPoolExecutor(2) as pool:
-        parallel = run_sweep(small_points(), SWEEP, executor=pool, job_episodes=job_episodes)
-        assert parallel.table.equals(serial)
+        for size in sizes:
+            assert run_sweep(small_points(), SWEEP, executor=pool,
+                             job_episodes=size).table.equals(serial)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
-        dask = run_sweep(small_points(), SWEEP, executor=client.get_executor(),
-                         job_episodes=job_episodes)
-        assert dask.table.equals(serial)
+        for size in sizes:
+            assert run_sweep(small_points(), SWEEP, executor=client.get_executor(),
+                             job_episodes=size).table.equals(serial)
 
 
 def test_a_pool_stores_every_point_of_its_jobs(tmp_path):
