@@ -31,15 +31,27 @@ below it twice, the goalie flag every interception search twice or more (312 ove
 types). :class:`_Kernel` drops the literal before it looks the overload up; no kernel needs
 a constant argument to type (none indexes a tuple or sizes a type with one), and the golden
 fingerprint says the results are the same.
+
+A kernel compiles without numba's LLVM-lock timer. numba registers with llvmlite a callback
+pair that fires on every call into LLVM (hundreds of thousands in a compile of the cycle) and
+sends an event to a timer of each compile in progress, nested as deep as the call tree, to
+fill ``get_metadata(...)["timers"]["llvm_lock"]``; a cold compile of the trials took a tenth
+less without it (``benchmarks/README.md``). :func:`_llvm_lock_timer_off` takes the pair out,
+with llvmlite's public (un)registration, for the outermost kernel's compile only, under
+numba's compiler lock (no other compile runs meanwhile), and puts it back after: numba's own
+compiles keep their timer, and the code compiled is the same.
 """
 
+import contextlib
 import functools
 import hashlib
 import os
 from pathlib import Path
 
 import numba
+from llvmlite.binding import ffi
 from numba.core import caching, types
+from numba.core.compiler_lock import global_compiler_lock
 from numba.core.registry import CPUDispatcher
 
 _PACKAGE = Path(__file__).resolve().parent.parent
@@ -99,9 +111,37 @@ class _KernelCache(caching.FunctionCache):
     _impl_class = _KernelCacheImpl
 
 
+def _numbas_llvm_lock_timer():
+    """numba's callback pair on llvmlite's lock (``numba.core.base._initialize_llvm_lock_event``),
+    as registered: a list of the pairs, empty when none is (taken out already, or another
+    llvmlite keeping its callbacks elsewhere)."""
+    registered = getattr(getattr(ffi.lib, "_lock", None), "_cblist", ())
+    return [pair for pair in registered
+            if getattr(pair[0], "__qualname__", "").startswith("_initialize_llvm_lock_event.")]
+
+
+@contextlib.contextmanager
+def _llvm_lock_timer_off():
+    """numba's LLVM-lock callbacks unregistered for the block, under the compiler lock."""
+    with global_compiler_lock:
+        pairs = _numbas_llvm_lock_timer()
+        for pair in pairs:
+            ffi.unregister_lock_callback(*pair)
+        try:
+            yield
+        finally:
+            for pair in pairs:
+                ffi.register_lock_callback(*pair)
+
+
 class _Kernel(CPUDispatcher):
     """numba's CPU dispatcher, typing every call from compiled code by its arguments' types
-    (a literal argument as its type: ``Literal[int](2)`` as ``int64``)."""
+    (a literal argument as its type: ``Literal[int](2)`` as ``int64``), compiling without
+    numba's LLVM-lock timer."""
+
+    def compile(self, sig):
+        with _llvm_lock_timer_off():
+            return super().compile(sig)
 
     def get_call_template(self, args, kws):
         args = tuple(types.unliteral(a) for a in args)
