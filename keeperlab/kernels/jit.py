@@ -33,13 +33,13 @@ a constant argument to type (none indexes a tuple or sizes a type with one), and
 fingerprint says the results are the same.
 
 A kernel compiles without numba's LLVM-lock timer. numba registers with llvmlite a callback
-pair that fires on every call into LLVM (hundreds of thousands in a compile of the cycle) and
-sends an event to a timer of each compile in progress, nested as deep as the call tree, to
-fill ``get_metadata(...)["timers"]["llvm_lock"]``: 345,000 calls, 7.6 s of an 85.5 s cold
-compile of the trials (``benchmarks/README.md``). :func:`_llvm_lock_timer_off` takes the pair out,
-with llvmlite's public (un)registration, for the outermost kernel's compile only, under
-numba's compiler lock (no other compile runs meanwhile), and puts it back after: numba's own
-compiles keep their timer, and the code compiled is the same.
+pair that fires on every call into LLVM and sends an event to a timer of each compile in
+progress, nested as deep as the call tree, to fill ``get_metadata(...)["timers"]
+["llvm_lock"]``: 345,000 calls, 7.6 s of an 85.5 s cold compile of the trials
+(``benchmarks/README.md``). :func:`_llvm_lock_timer_off` takes the pair out, with llvmlite's
+public (un)registration, for the outermost kernel's compile only, under numba's compiler lock
+(no other compile runs meanwhile), and puts it back after: numba's own compiles keep their
+timer, and the code compiled is the same.
 """
 
 import contextlib
