@@ -220,6 +220,7 @@ def jobs(points, episodes, job_episodes=JOB_EPISODES):
     """The jobs (tuples of points) that run ``points``: each Sarsa point alone, the others in
     their order, ``episodes`` each, in jobs of at least ``job_episodes`` episodes (the last
     perhaps fewer)."""
+    episodes = check_int("episodes", episodes, 1)
     job_episodes = check_int("job_episodes", job_episodes, 1)
     cut, job, size = [], [], 0
     for point in points:

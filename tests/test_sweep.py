@@ -39,6 +39,8 @@ def test_jobs_hold_each_sarsa_point_alone_and_the_others_by_their_episodes():
     for bad in (0, 2.5, True):
         with pytest.raises(ValueError, match="job_episodes must be a positive integer"):
             run_sweep(points[:1], SWEEP, executor=None, job_episodes=bad)
+        with pytest.raises(ValueError, match="^episodes must be a positive integer"):
+            jobs(points, episodes=bad)
 
 
 def test_process_pool_and_dask_match_serial():
