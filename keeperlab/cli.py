@@ -15,6 +15,7 @@ from .registry import run as run_registry
 # errors answer at once; the keepers' names are therefore written here
 # (tests/test_cli.py checks them against keeperlab.simulator.KEEPERS).
 KEEPER_NAMES = ("agent2d", "intercept", "move", "noop", "random")
+JOB_EPISODES = 200  # keeperlab.sweep.JOB_EPISODES, for the parser (tests/test_sweep.py checks it)
 SARSA = "sarsa"
 
 
@@ -114,9 +115,9 @@ def build_parser():
                     help="local worker processes (1: serial)")
     sw.add_argument("--scheduler", default=None,
                     help="address of a Dask distributed scheduler (overrides --workers)")
-    sw.add_argument("--job-episodes", type=_positive_int, default=None,
+    sw.add_argument("--job-episodes", type=_positive_int, default=JOB_EPISODES,
                     help="with --workers or --scheduler: simulated episodes per task sent "
-                         "(default keeperlab.sweep.JOB_EPISODES; a Sarsa point is a task alone)")
+                         "(a Sarsa point is a task alone)")
     sw.add_argument("--out", default=None,
                     help="also write all rows to this CSV file (its folder must exist)")
     sw.add_argument("--no-progress", action="store_true", help="hide the progress bar")
@@ -330,7 +331,7 @@ def _executor(args):
 
 def _sweep(args):
     from .store import write_csv
-    from .sweep import JOB_EPISODES, Sweep, grid, run_sweep
+    from .sweep import Sweep, grid, run_sweep
 
     axes = {a: getattr(args, a) for a in SWEEP_AXES if getattr(args, a) is not None}
     try:
@@ -345,7 +346,7 @@ def _sweep(args):
     try:
         result = run_sweep(points, sweep, store=args.store, executor=executor,
                            progress=not args.no_progress and not args.json,
-                           job_episodes=args.job_episodes or JOB_EPISODES)
+                           job_episodes=args.job_episodes)
     except ValueError as error:
         raise SystemExit(f"keeperlab sweep: error: argument --store: {error}") from None
     finally:

@@ -126,6 +126,9 @@ def test_another_code_version_is_not_reused(tmp_path, monkeypatch):
 
 
 def test_the_command_line_sends_jobs_of_the_episodes_asked_for(keeperlab_cli, tmp_path):
+    from keeperlab import cli, sweep
+
+    assert cli.JOB_EPISODES == sweep.JOB_EPISODES  # the parser's default, written twice
     args = ("sweep", "--strategies", "move", "--experiments", "4", "--episodes", "3",
             "--store", str(tmp_path / "store"), "--workers", "2", "--json")
     run = keeperlab_cli(*args, "--job-episodes", "0")
