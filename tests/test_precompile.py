@@ -35,11 +35,14 @@ def signatures():
 P.precompile(1)
 before = signatures()
 
-# the kernels the second lane compiles out of the middle of a cycle: the cache holds one type
-# of each, so the lane asked for the types the cycle asks for
+# the kernels the second lane compiles out of the middle of a cycle and of Sarsa's kernel: the
+# cache holds one type of each, so the lane asked for the types the cycle and Sarsa ask for
 from keeperlab.kernels import attacker_view, perception, view
+from keeperlab.kernels import sarsa as ks
 print([len(d._cache._cache_file._load_index())
-       for d in (attacker_view.look, view.choose_view, perception.perceive)])
+       for d in (attacker_view.look, view.choose_view, perception.perceive, ks.first_decision,
+                 ks.next_decision, ks.clear_traces, ks.add_cycle_reward, ks.keeper_observation,
+                 ks._scratch)])
 
 from keeperlab import Convergence, KeeperAction, Trial, evaluate, simulate, train
 from keeperlab import validation
@@ -72,7 +75,7 @@ def test_after_precompile_the_entry_points_compile_no_kernel():
                          timeout=600)
     assert run.returncode == 0, run.stderr
     views, new, counts = run.stdout.strip().splitlines()[-3:]
-    assert views == "[1, 1, 1]"
+    assert views == str([1] * 9)
     assert new == "[]"
     assert int(counts.split()[1]) >= 8  # the entry points the precompile calls
 
