@@ -9,21 +9,21 @@ in the cache loads it instead. So two processes share the work when they enter t
 opposite ends:
 
 - the first lane compiles a cycle from the top (the attacker's decision first), then, with the
-  cycle in the cache, the trials and the recording (one kernel) and the play-out of recorded
-  states;
+  cycle in the cache, the trials and the recording (one kernel) and the vector env;
 - the second compiles what the first reaches last: the keeper's decisions (the Agent2D
   goalkeeper and the HFO actions), the physics, the attacker's neck, the keeper's
   View_Tactical and the perception of the quantised mode, then the attacker's replay (its
   decision being cached by then) and Sarsa's decisions and updates (the tile coder, the
   traces: all that Sarsa's kernel calls but the cycle); it waits until the cycle is in the
-  cache, compiles Sarsa's training and evaluation (one kernel) on top of it, then the vector
-  env.
+  cache, then compiles Sarsa's training and evaluation (one kernel) on top of it and the
+  play-out of recorded states.
 
-On an empty cache, 2 cores, with the vector env (``benchmarks/README.md``, 2026-12-25): the
-cycle is in the cache after 39-49 s (the machine's spell), the second lane has reached its
-wait by then or a second after, and both lanes end 9-11 s after the cycle, within 1.3 s of
-each other. With Sarsa's decisions compiled after the wait and the vector env on the first
-lane, as until then, the last lane ended 14-16 s after the cycle, the other 4-5 s before it.
+On an empty cache, 2 cores (``benchmarks/README.md``, 2026-12-25): the cycle is in the cache
+after 39-49 s (the machine's spell), the second lane has reached its wait by then or a second
+after, and the lanes end 8-11 s after the cycle, within 2 s of each other, with or without
+the vector env. With Sarsa's decisions compiled after the wait, as until then, the second
+lane idled 4-6 s, and the last lane ended 14-16 s after the cycle with the vector env (three
+rounds) and 11.4 s without (one).
 
 The compiled code is the same as when the entry points compile themselves (same kernels,
 argument types and cache), so nothing a kernel computes depends on this; only the wall time
@@ -135,24 +135,24 @@ def _vector_env():
     env.step(np.zeros(2, dtype=np.int64))
 
 
-def _first_lane(cycle_ready):
+def _first_lane(cycle_ready, vector_env):
     try:
         _cycle()
     finally:  # the second lane never waits on a lane that failed
         cycle_ready.set()
     _trials()
-    _play_out()
+    if vector_env:
+        _vector_env()
 
 
-def _second_lane(cycle_ready, vector_env):
+def _second_lane(cycle_ready):
     _keeper_and_physics()
     _views()
     _attacker_replay()
     _sarsa_decisions()
     cycle_ready.wait(CYCLE_WAIT_S)
     _sarsa()
-    if vector_env:
-        _vector_env()
+    _play_out()
 
 
 def precompile(processes=2, vector_env=True):
@@ -167,14 +167,14 @@ def precompile(processes=2, vector_env=True):
     start = time.perf_counter()
     if processes == 1:  # the lanes one after the other: the cycle is cached when the second waits
         cycle_ready = threading.Event()
-        _first_lane(cycle_ready)
-        _second_lane(cycle_ready, vector_env)
+        _first_lane(cycle_ready, vector_env)
+        _second_lane(cycle_ready)
         return time.perf_counter() - start
     context = multiprocessing.get_context()
     cycle_ready = context.Event()
-    lanes = [context.Process(target=_first_lane, args=(cycle_ready,), name="first lane"),
-             context.Process(target=_second_lane, args=(cycle_ready, vector_env),
-                             name="second lane")]
+    lanes = [context.Process(target=_first_lane, args=(cycle_ready, vector_env),
+                             name="first lane"),
+             context.Process(target=_second_lane, args=(cycle_ready,), name="second lane")]
     for lane in lanes:
         lane.start()
     for lane in lanes:
