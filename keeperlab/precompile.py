@@ -19,8 +19,8 @@ opposite ends:
   play-out of recorded states.
 
 On an empty cache, 2 cores (``benchmarks/README.md``, 2026-12-25): the cycle is in the cache
-after 39-49 s (the machine's spell), the second lane has reached its wait by then or a second
-after, and the lanes end 8-11 s after the cycle, within 2 s of each other, with or without
+after 39-51 s (the machine's spell), the second lane has reached its wait by then or a second
+after, and the lanes end 8-10 s after the cycle, within 2 s of each other, with or without
 the vector env. With Sarsa's decisions compiled after the wait, as until then, the second
 lane idled 4-6 s, and the last lane ended 14-16 s after the cycle with the vector env (three
 rounds) and 11.4 s without (one).
@@ -104,12 +104,13 @@ def _attacker_replay():
 def _sarsa_decisions():
     from . import sarsa
     from .kernels import sarsa as ks
+    from .kernels.observation import N_VARIABLES
 
     keeper = sarsa.SarsaKeeper()
     # the decisions, updates and traces as sarsa_play calls them (the precompile test checks
     # that the cache then holds one type of each)
     learner = sarsa.OnlineSarsa(keeper, rng=np.random.default_rng(0))
-    obs = np.zeros(6)
+    obs = np.zeros(N_VARIABLES)
     learner.start(obs)
     learner.step(0.0, obs)
     learner.step(1.0, None)
