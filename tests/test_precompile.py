@@ -36,10 +36,16 @@ P.precompile(1)
 before = signatures()
 
 # the kernels the second lane compiles out of the middle of a cycle and of Sarsa's kernel: the
-# cache holds one type of each, so the lane asked for the types the cycle and Sarsa ask for
+# cache holds one type of each for this machine, so the lane asked for the types the cycle and
+# Sarsa ask for (numba keys a cached overload by its types and the machine's CPU, and a cache
+# folder may be shared with other machines)
+from numba.core.registry import cpu_target
+
 from keeperlab.kernels import attacker_view, perception, view
 from keeperlab.kernels import sarsa as ks
-print([len(d._cache._cache_file._load_index())
+
+machine = cpu_target.target_context.codegen().magic_tuple()
+print([len({types for types, cpu, _ in d._cache._cache_file._load_index() if cpu == machine})
        for d in (attacker_view.look, view.choose_view, perception.perceive, ks.first_decision,
                  ks.next_decision, ks.clear_traces, ks.add_cycle_reward, ks.keeper_observation,
                  ks._scratch)])
