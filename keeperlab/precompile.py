@@ -107,14 +107,14 @@ def _sarsa_decisions():
     from .kernels.observation import N_VARIABLES
 
     keeper = sarsa.SarsaKeeper()
-    # the decisions, updates and traces as sarsa_play calls them (the precompile test checks
-    # that the cache then holds one type of each)
+    # the decisions (with the updates and traces copied into them) and the observation as
+    # sarsa_play calls them (the precompile test checks that the cache then holds one type
+    # of each)
     learner = sarsa.OnlineSarsa(keeper, rng=np.random.default_rng(0))
     obs = np.zeros(N_VARIABLES)
     learner.start(obs)
     learner.step(0.0, obs)
     learner.step(1.0, None)
-    learner.reward().add(0)
     states, rules, _ = _replay_states()
     ks.keeper_observation(states[0], rules, obs)
     ks._scratch(keeper.weights, keeper.kernel_args()[2])

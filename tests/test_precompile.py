@@ -47,8 +47,7 @@ from keeperlab.kernels import sarsa as ks
 machine = cpu_target.target_context.codegen().magic_tuple()
 print([len({types for types, cpu, _ in d._cache._cache_file._load_index() if cpu == machine})
        for d in (attacker_view.look, view.choose_view, perception.perceive, ks.first_decision,
-                 ks.next_decision, ks.clear_traces, ks.add_cycle_reward, ks.keeper_observation,
-                 ks._scratch)])
+                 ks.next_decision, ks.keeper_observation, ks._scratch)])
 
 from keeperlab import Convergence, KeeperAction, Trial, evaluate, simulate, train
 from keeperlab import validation
@@ -81,7 +80,7 @@ def test_after_precompile_the_entry_points_compile_no_kernel():
                          timeout=600)
     assert run.returncode == 0, run.stderr
     views, new, counts = run.stdout.strip().splitlines()[-3:]
-    assert views == str([1] * 9)
+    assert views == str([1] * 7)
     assert new == "[]"
     assert int(counts.split()[1]) >= 8  # the entry points the precompile calls
 

@@ -30,14 +30,14 @@ def normalise_y(y):
     return _clip(-y / Y_HALF)
 
 
-@kernel
+@kernel(inline=True)
 def observe(state, out):
     """Write the six normalised variables (order of ``VARIABLE_NAMES``) into ``out``."""
     observe_positions(state[BX], state[BY], state[KEEPER + PX], state[KEEPER + PY],
                       state[ATTACKER + PX], state[ATTACKER + PY], out)
 
 
-@kernel
+@kernel(inline=True)
 def observe_positions(bx, by, kx, ky, ax, ay, out):
     """:func:`observe` of the ball at (bx, by), the keeper at (kx, ky) and the attacker at
     (ax, ay) (global frame, m)."""

@@ -19,6 +19,13 @@ discount g is gamma per decision, or gamma^k per cycle for a decision that laste
 and its reward R sums the cycles' rewards (each discounted by gamma^j per cycle in the latter
 case): the terminal reward of the trial's outcome and, optionally, a cost per cycle. Traces
 are kept sparse: those under ``trace_cutoff`` are dropped, as HFO's agents do.
+
+The learner's small kernels (the coder's, the values', the traces') are copied into their
+callers (``kernel(inline=True)``): each takes several arrays, and a call that stays a call
+counts a reference to every array argument on entry and drops it on exit, which was most of
+the learner's time (``benchmarks/README.md``). The decisions, :func:`first_decision` and
+:func:`next_decision`, stay kernels of their own, so that :func:`sarsa_play` links them
+rather than typing their bodies again when it compiles.
 """
 
 import numpy as np
@@ -46,7 +53,7 @@ N_ACTIONS = 2
 TIE_TOLERANCE = 1e-12
 
 
-@kernel
+@kernel(inline=True)
 def features(obs, low, width, offsets, tiles, ranks, radix, representation, out):
     """Active feature indices of an observation into ``out``; returns how many."""
     if representation == TABLE:
@@ -61,7 +68,7 @@ def features(obs, low, width, offsets, tiles, ranks, radix, representation, out)
     return count
 
 
-@kernel
+@kernel(inline=True)
 def state_features(obs, coder_low, coder_width, coder_offsets, coder_tiles, ranks, radix,
                    learner, n_features, out):
     """The features of a state for the learner: :func:`features`, then the bias feature (the
@@ -92,7 +99,7 @@ def keeper_observation(state, rules, obs):
                       state[WM_AX], state[WM_AY], obs)
 
 
-@kernel
+@kernel(inline=True)
 def q_value(weights, action, active, count):
     total = 0.0
     for k in range(count):
@@ -100,7 +107,7 @@ def q_value(weights, action, active, count):
     return total
 
 
-@kernel
+@kernel(inline=True)
 def epsilon_greedy(weights, active, count, epsilon, rng):
     """A uniformly random action with probability epsilon, else a greedy one, ties broken
     uniformly at random."""
@@ -113,7 +120,7 @@ def epsilon_greedy(weights, active, count, epsilon, rng):
     return 0 if q0 > q1 else 1
 
 
-@kernel
+@kernel(inline=True)
 def is_greedy(weights, active, count, action):
     """Whether ``action`` has the highest value in the state (ties within TIE_TOLERANCE)."""
     return q_value(weights, action, active, count) >= q_value(
@@ -139,7 +146,7 @@ def terminal_reward(outcome, kind):
     return reward(outcome)
 
 
-@kernel
+@kernel(inline=True)
 def decision_discount(learner, cycles):
     """The discount g of a decision that lasted ``cycles`` cycles: gamma, or gamma^cycles."""
     if learner[DISCOUNT] == PER_CYCLE:
@@ -158,14 +165,14 @@ def new_traces(n_weights):
     return slot, pair, value, count
 
 
-@kernel
+@kernel(inline=True)
 def clear_traces(slot, pair, count):
     for k in range(count[0]):
         slot[pair[k]] = -1
     count[0] = 0
 
 
-@kernel
+@kernel(inline=True)
 def mark_traces(slot, pair, value, count, action, active, n_active, n_features, kind):
     """z[F(S), A] += 1 (accumulating) or = 1 (replacing)."""
     for k in range(n_active):
@@ -180,13 +187,13 @@ def mark_traces(slot, pair, value, count, action, active, n_active, n_features, 
         value[s] = value[s] + 1.0 if kind == ACCUMULATING else 1.0
 
 
-@kernel
+@kernel(inline=True)
 def apply_traces(weights_flat, pair, value, count, step):
     for k in range(count[0]):
         weights_flat[pair[k]] += step * value[k]
 
 
-@kernel
+@kernel(inline=True)
 def decay_traces(slot, pair, value, count, factor, cutoff):
     """z *= factor, dropping traces under ``cutoff``."""
     k = 0
@@ -204,7 +211,7 @@ def decay_traces(slot, pair, value, count, factor, cutoff):
             k += 1
 
 
-@kernel
+@kernel(inline=True)
 def learn_step(weights, traces, action, active, m, r, terminal, next_q, learner, discount):
     """One Sarsa(lambda) update for the pair (S, A) with features ``active[:m]``, reward
     ``r`` and, unless ``terminal``, the next pair's value ``next_q`` = Q(S', A') discounted
@@ -239,7 +246,7 @@ def play_decision(state, rules, action, learner, world_rng, commands, decisions,
     return outcome, played, total
 
 
-@kernel
+@kernel(inline=True)
 def add_cycle_reward(total, weight, outcome, learner):
     """A decision's reward so far ``total`` with the cycle that ended in ``outcome`` added,
     weighted by ``weight`` (gamma^j for the decision's j-th cycle with a per-cycle discount,

@@ -21,7 +21,7 @@ def tile_of(value, low, width, offset, tiles):
     return min(int(math.floor(position)), tiles - 1)
 
 
-@kernel
+@kernel(inline=True)
 def active_tiles(values, low, width, offsets, tiles, out):
     """Fill ``out`` (int64[variables x tilings]) with the active feature index of each
     variable and tiling, -1 where the tiling does not cover the value; returns how many are
