@@ -13,11 +13,21 @@ Sarsa training (the paper's settings, until convergence), the time of a paper-si
 (30 experiments x 50 episodes x five strategies, one training per experiment), and the
 Gymnasium env steps/s (a single env, ``SyncVectorEnv`` of 8, and, where the version has
 it, the native vector env at N = 256).
+
+A best round moves by 5-10 % on a shared machine with the same code on both sides
+(``benchmarks/README.md``), more than most single changes are worth. ``--pairs N`` adds N
+paired rounds of the three cycle rates (Agent2D keeper, random keeper, Sarsa training), each
+version in a fresh process each round: in round i both versions play seed i + 1, in the
+order current, baseline for even i and baseline, current for odd i (so that a drift of the
+machine's speed falls on both alike), and the pair's ratio is one sample. The report gives
+the geometric mean of the N ratios and its 95 % interval (Student's t on the log ratios): a
+change is measured where the interval excludes 1.
 """
 
 import argparse
 import hashlib
 import json
+import math
 import os
 import subprocess
 import sys
@@ -102,6 +112,33 @@ for mode in ("sync", "vector_entry_point"):
 print("warm")
 """
 
+PAIRED_ROUND = r"""
+import json, sys, time
+from keeperlab import simulate, Convergence
+from keeperlab.kernels import sarsa as ks
+from keeperlab.rules import TrialRules
+from keeperlab.sarsa import SarsaKeeper
+from keeperlab.simulator import generators
+
+def sarsa(seed):
+    keeper, c = SarsaKeeper(), Convergence()
+    start = time.perf_counter()
+    _, cycles, _, _, _ = ks.sarsa_train(
+        TrialRules().to_array(), *keeper.kernel_args(), keeper.weights, keeper.params.to_array(),
+        c.max_episodes, c.window, float(c.tolerance), c.patience, c.min_episodes,
+        *generators(seed))
+    return float(cycles.sum() / (time.perf_counter() - start))
+
+episodes, seed = int(sys.argv[1]), int(sys.argv[2])
+simulate("agent2d", episodes=2, seed=0)  # the kernels loaded before any timing
+sarsa(0)
+out = {keeper: simulate(keeper, episodes=episodes, seed=seed).cycles_per_second
+       for keeper in ("agent2d", "random")}
+out["sarsa"] = sarsa(seed)
+print(json.dumps(out))
+"""
+PAIRED = ("agent2d", "random", "sarsa")
+
 COMPILE = ("import time; t = time.perf_counter(); from keeperlab.simulator import warm_up; "
            "warm_up(); print(time.perf_counter() - t)")
 
@@ -125,12 +162,16 @@ def compile_seconds(root):
     return cold, warm
 
 
+def _cache(root):
+    """A checkout's numba cache, kept between runs (keeperlab names its folder inside by a
+    fingerprint of the kernel sources, so an edited checkout compiles afresh)."""
+    return Path(tempfile.gettempdir()) / "keeperlab-bench" / hashlib.sha256(
+        str(root).encode()).hexdigest()[:12]
+
+
 def measure(versions, episodes, study_experiments, rounds):
     """Best of ``rounds`` alternating runs of every version."""
-    # a numba cache per checkout, kept between runs (keeperlab names its folder inside by a
-    # fingerprint of the kernel sources, so an edited checkout compiles afresh)
-    caches = {name: Path(tempfile.gettempdir()) / "keeperlab-bench" / hashlib.sha256(
-        str(root).encode()).hexdigest()[:12] for name, root in versions.items()}
+    caches = {name: _cache(root) for name, root in versions.items()}
     for name, root in versions.items():
         _python(WARM, root, caches[name])
     best = {name: {} for name in versions}
@@ -145,50 +186,101 @@ def measure(versions, episodes, study_experiments, rounds):
     return best
 
 
+def interval(ratios):
+    """The geometric mean of paired ratios and its 95 % interval (Student's t on the logs)."""
+    from scipy import stats
+
+    logs = [math.log(r) for r in ratios]
+    n = len(logs)
+    mean = sum(logs) / n
+    sd = math.sqrt(sum((x - mean) ** 2 for x in logs) / (n - 1))
+    half = stats.t.ppf(0.975, n - 1) * sd / math.sqrt(n)
+    return {"ratio": math.exp(mean), "low": math.exp(mean - half), "high": math.exp(mean + half),
+            "pairs": n}
+
+
+def paired(current, baseline, episodes, pairs):
+    """``pairs`` paired rounds of each of :data:`PAIRED`: the current version's rate over the
+    baseline's, the same seed on both sides, the order alternating round by round, each
+    version in a fresh process each round (where a process's machine code lies in memory
+    moves its speed by a few per cent for the process's lifetime)."""
+    for root in (current, baseline):
+        _python(WARM, root, _cache(root))
+    ratios = {what: [] for what in PAIRED}
+    for i in range(pairs):
+        order = (current, baseline) if i % 2 == 0 else (baseline, current)
+        rates = {root: json.loads(_python(PAIRED_ROUND, root, _cache(root), episodes, 1 + i))
+                 for root in order}
+        for what in PAIRED:
+            ratios[what].append(rates[current][what] / rates[baseline][what])
+    return {what: interval(values) for what, values in ratios.items()}
+
+
+def _ratios(report):
+    """The current version's best rounds over the minimal kernel's and the baseline's."""
+    current = report["measured"]["current"]
+    ratios = {}
+    for key in ("agent2d_cycles_per_second", "random_cycles_per_second"):
+        ratios[f"{key} / minimal kernel"] = current[key] / report["minimal_kernel_cycles_per_second"]
+    base = report["measured"].get("baseline")
+    if base is not None:
+        for key, value in current.items():
+            if key in base and isinstance(value, float) and base[key]:
+                ratios[f"{key} / baseline"] = value / base[key]
+    return ratios
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--baseline", type=Path, help="checkout of the previous version")
     parser.add_argument("--episodes", type=int, default=1500)
     parser.add_argument("--study-experiments", type=int, default=30)
-    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--rounds", type=int, default=3, help="best-of rounds (0: none)")
+    parser.add_argument("--pairs", type=int, default=0,
+                        help="paired rounds of the cycle rates against --baseline (0: none)")
     parser.add_argument("--no-compile", action="store_true", help="skip the cold-cache compile")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
+    if args.rounds < 0 or args.pairs < 0 or not (args.rounds or args.pairs):
+        parser.error("--rounds and --pairs count rounds (0 or more); one must be positive")
+    if args.pairs and (args.baseline is None or args.pairs < 2):
+        parser.error("--pairs needs --baseline and at least 2 pairs")
     sys.path.insert(0, str(HERE))
     from minimal_kernel import cycles_per_second as minimal_rate
 
     versions = {"current": HERE.parent}
     if args.baseline is not None:
         versions["baseline"] = args.baseline.resolve()
-    report = {"measured": measure(versions, args.episodes, args.study_experiments, args.rounds)}
-    report["minimal_kernel_cycles_per_second"] = max(minimal_rate() for _ in range(args.rounds))
+    report = {}
+    if args.rounds:
+        report["measured"] = measure(versions, args.episodes, args.study_experiments, args.rounds)
+        report["minimal_kernel_cycles_per_second"] = max(
+            minimal_rate() for _ in range(args.rounds))
+        report["ratios"] = _ratios(report)
     if not args.no_compile:
         report["compile"] = {name: dict(zip(("cold_cache_seconds", "warm_cache_seconds"),
                                             compile_seconds(root), strict=True))
                              for name, root in versions.items()}
-    current = report["measured"]["current"]
-    ratios = {}
-    for key in ("agent2d_cycles_per_second", "random_cycles_per_second"):
-        ratios[f"{key} / minimal kernel"] = current[key] / report["minimal_kernel_cycles_per_second"]
-    if "baseline" in versions:
-        base = report["measured"]["baseline"]
-        for key, value in current.items():
-            if key in base and isinstance(value, float) and base[key]:
-                ratios[f"{key} / baseline"] = value / base[key]
-    report["ratios"] = ratios
+    if args.pairs:
+        report["paired"] = paired(versions["current"], versions["baseline"], args.episodes,
+                                  args.pairs)
     if args.json:
         print(json.dumps(report, indent=2))
         return
-    for name, values in report["measured"].items():
+    for name, values in report.get("measured", {}).items():
         print(f"{name} ({versions[name]}):")
         for key, value in values.items():
             print(f"  {key:<40} {value:>14,.2f}")
-    print(f"minimal kernel: {report['minimal_kernel_cycles_per_second']:,.0f} cycles/s")
+    if "minimal_kernel_cycles_per_second" in report:
+        print(f"minimal kernel: {report['minimal_kernel_cycles_per_second']:,.0f} cycles/s")
     for name, row in report.get("compile", {}).items():
         print(f"compile {name}: cold cache {row['cold_cache_seconds']:.1f} s, "
               f"warm cache {row['warm_cache_seconds']:.2f} s")
-    for key, value in ratios.items():
+    for key, value in report.get("ratios", {}).items():
         print(f"{key:<60} {value:8.3f}")
+    for what, row in report.get("paired", {}).items():
+        print(f"paired {what:<8} current / baseline {row['ratio']:.3f} "
+              f"(95 % {row['low']:.3f}-{row['high']:.3f}, {row['pairs']} pairs)")
 
 
 if __name__ == "__main__":
