@@ -44,6 +44,7 @@ from keeperlab.experiments import STRATEGIES, StudySettings, run_study
 
 episodes, study_experiments = int(sys.argv[1]), int(sys.argv[2])
 out = {}
+simulate("agent2d", episodes=2, seed=0)  # the trials' kernels loaded before any timing
 for keeper in ("agent2d", "random"):
     r = simulate(keeper, episodes=episodes, seed=1)
     out[keeper + "_cycles_per_second"] = r.cycles_per_second
