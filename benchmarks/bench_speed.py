@@ -36,10 +36,30 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 
-MEASURE = r"""
-import json, sys, time
+# a Sarsa training at the paper's settings until convergence, by train()'s own kernel call
+# (for the trials' lengths, which train() does not return): (cycles/s, episodes)
+SARSA_TRAINING = r"""
+import time
+from keeperlab import Convergence
+from keeperlab.kernels import sarsa as ks
+from keeperlab.rules import TrialRules
+from keeperlab.sarsa import SarsaKeeper
+from keeperlab.simulator import generators
+
+def sarsa_training(seed):
+    keeper, c = SarsaKeeper(), Convergence()
+    start = time.perf_counter()
+    _, cycles, _, played, _ = ks.sarsa_train(
+        TrialRules().to_array(), *keeper.kernel_args(), keeper.weights, keeper.params.to_array(),
+        c.max_episodes, c.window, float(c.tolerance), c.patience, c.min_episodes,
+        *generators(seed))
+    return float(cycles.sum() / (time.perf_counter() - start)), int(played)
+"""
+
+MEASURE = SARSA_TRAINING + r"""
+import json, sys
 import numpy as np
-from keeperlab import simulate, Convergence
+from keeperlab import simulate
 from keeperlab.experiments import STRATEGIES, StudySettings, run_study
 
 episodes, study_experiments = int(sys.argv[1]), int(sys.argv[2])
@@ -48,22 +68,10 @@ simulate("agent2d", episodes=2, seed=0)  # the trials' kernels loaded before any
 for keeper in ("agent2d", "random"):
     r = simulate(keeper, episodes=episodes, seed=1)
     out[keeper + "_cycles_per_second"] = r.cycles_per_second
-# train()'s own kernel call, for the trials' lengths train() does not return
-from keeperlab.kernels import sarsa as ks
-from keeperlab.rules import TrialRules
-from keeperlab.sarsa import SarsaKeeper
-from keeperlab.simulator import generators
-c = Convergence()
-for seed in (1, 2):  # the first loads the kernels
-    keeper = SarsaKeeper()
-    start = time.perf_counter()
-    _, cycles, _, played, _ = ks.sarsa_train(
-        TrialRules().to_array(), *keeper.kernel_args(), keeper.weights, keeper.params.to_array(),
-        c.max_episodes, c.window, float(c.tolerance), c.patience, c.min_episodes,
-        *generators(seed))
-    seconds = time.perf_counter() - start
-out["sarsa_training_cycles_per_second"] = float(cycles.sum() / seconds)
-out["sarsa_training_episodes"] = int(played)
+sarsa_training(1)  # loads the kernels
+rate, played = sarsa_training(2)
+out["sarsa_training_cycles_per_second"] = rate
+out["sarsa_training_episodes"] = played
 start = time.perf_counter()
 run_study(StudySettings(strategies=STRATEGIES, experiments=study_experiments, episodes=50))
 out["study_seconds"] = time.perf_counter() - start
@@ -113,29 +121,16 @@ for mode in ("sync", "vector_entry_point"):
 print("warm")
 """
 
-PAIRED_ROUND = r"""
-import json, sys, time
-from keeperlab import simulate, Convergence
-from keeperlab.kernels import sarsa as ks
-from keeperlab.rules import TrialRules
-from keeperlab.sarsa import SarsaKeeper
-from keeperlab.simulator import generators
-
-def sarsa(seed):
-    keeper, c = SarsaKeeper(), Convergence()
-    start = time.perf_counter()
-    _, cycles, _, _, _ = ks.sarsa_train(
-        TrialRules().to_array(), *keeper.kernel_args(), keeper.weights, keeper.params.to_array(),
-        c.max_episodes, c.window, float(c.tolerance), c.patience, c.min_episodes,
-        *generators(seed))
-    return float(cycles.sum() / (time.perf_counter() - start))
+PAIRED_ROUND = SARSA_TRAINING + r"""
+import json, sys
+from keeperlab import simulate
 
 episodes, seed = int(sys.argv[1]), int(sys.argv[2])
 simulate("agent2d", episodes=2, seed=0)  # the kernels loaded before any timing
-sarsa(0)
+sarsa_training(0)
 out = {keeper: simulate(keeper, episodes=episodes, seed=seed).cycles_per_second
        for keeper in ("agent2d", "random")}
-out["sarsa"] = sarsa(seed)
+out["sarsa"] = sarsa_training(seed)[0]
 print(json.dumps(out))
 """
 PAIRED = ("agent2d", "random", "sarsa")
@@ -203,8 +198,9 @@ def interval(ratios):
 def paired(current, baseline, episodes, pairs):
     """``pairs`` paired rounds of each of :data:`PAIRED`: the current version's rate over the
     baseline's, the same seed on both sides, the order alternating round by round, each
-    version in a fresh process each round (where a process's machine code lies in memory
-    moves its speed by a few per cent for the process's lifetime)."""
+    version in a fresh process each round (a process's speed may carry a bias of its own
+    for its lifetime, where its machine code and data lie in memory: a fresh process puts
+    that into each sample, where the interval counts it)."""
     for root in (current, baseline):
         _python(WARM, root, _cache(root))
     ratios = {what: [] for what in PAIRED}
