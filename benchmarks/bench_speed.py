@@ -124,10 +124,11 @@ print("warm")
 PAIRED_ROUND = SARSA_TRAINING + r"""
 import json, sys
 from keeperlab import simulate
+from keeperlab.sarsa import warm_up
 
 episodes, seed = int(sys.argv[1]), int(sys.argv[2])
 simulate("agent2d", episodes=2, seed=0)  # the kernels loaded before any timing
-sarsa_training(0)
+warm_up(evaluating=False)
 out = {keeper: simulate(keeper, episodes=episodes, seed=seed).cycles_per_second
        for keeper in ("agent2d", "random")}
 out["sarsa"] = sarsa_training(seed)[0]
@@ -166,10 +167,8 @@ def _cache(root):
 
 
 def measure(versions, episodes, study_experiments, rounds):
-    """Best of ``rounds`` alternating runs of every version."""
+    """Best of ``rounds`` alternating runs of every version (its caches warm)."""
     caches = {name: _cache(root) for name, root in versions.items()}
-    for name, root in versions.items():
-        _python(WARM, root, caches[name])
     best = {name: {} for name in versions}
     for _ in range(rounds):
         for name, root in versions.items():
@@ -200,9 +199,7 @@ def paired(current, baseline, episodes, pairs):
     baseline's, the same seed on both sides, the order alternating round by round, each
     version in a fresh process each round (a process's speed may carry a bias of its own
     for its lifetime, where its machine code and data lie in memory: a fresh process puts
-    that into each sample, where the interval counts it)."""
-    for root in (current, baseline):
-        _python(WARM, root, _cache(root))
+    that into each sample, where the interval counts it). Its caches warm."""
     ratios = {what: [] for what in PAIRED}
     for i in range(pairs):
         order = (current, baseline) if i % 2 == 0 else (baseline, current)
@@ -248,6 +245,8 @@ def main():
     versions = {"current": HERE.parent}
     if args.baseline is not None:
         versions["baseline"] = args.baseline.resolve()
+    for root in versions.values():  # filled (compiled or loaded) before any timing
+        _python(WARM, root, _cache(root))
     report = {}
     if args.rounds:
         report["measured"] = measure(versions, args.episodes, args.study_experiments, args.rounds)
