@@ -60,11 +60,13 @@ DEFAULT = "both agents' world models (default)"
 
 def fidelity_costs(episodes, rounds):
     """cycles/s of the random and Agent2D keepers under each optional fidelity feature, and
-    its ratio to the default rules, in one run (the best of ``rounds`` alternating rounds)."""
+    its ratio to the default rules, in one run (the best of ``rounds`` alternating rounds).
+    The keeper that stands still (``noop``) gives the attacker's cost alone: with the full
+    state, its decisions, the physics and the referee and nothing else."""
     from keeperlab import TrialRules, simulate
 
     costs = {}
-    for keeper in ("random", "agent2d"):
+    for keeper in ("random", "agent2d", "noop"):
         rates = dict.fromkeys(FIDELITY, 0.0)
         for options in FIDELITY.values():
             simulate(keeper, episodes=5, seed=0, rules=TrialRules(**options))  # compile / load

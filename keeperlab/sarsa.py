@@ -184,7 +184,12 @@ class Training:
     converged: bool
     curve: np.ndarray  # success rate of each window of Convergence.window episodes
     outcomes: np.ndarray
-    seconds: float
+    cycles: np.ndarray  # length of each training trial, in cycles
+    seconds: float  # wall time of the training alone
+
+    @property
+    def cycles_per_second(self):
+        return float(self.cycles.sum() / self.seconds) if self.seconds > 0 else float("inf")
 
     @property
     def final_success_rate(self):
@@ -193,7 +198,8 @@ class Training:
     def summary(self):
         return {"episodes": self.episodes, "converged": self.converged,
                 "final_success_rate": self.final_success_rate, "curve": self.curve.tolist(),
-                "seconds": self.seconds}
+                "cycles": int(self.cycles.sum()), "seconds": self.seconds,
+                "cycles_per_second": self.cycles_per_second}
 
 
 def train(seed=0, params=SarsaParams(), coder=None, convergence=Convergence(),
@@ -208,12 +214,12 @@ def train(seed=0, params=SarsaParams(), coder=None, convergence=Convergence(),
     keeper = SarsaKeeper(coder=coder or TileCoder.paper(), params=params)
     c = convergence
     start = time.perf_counter()
-    outcomes, _, curve, episodes, converged = ks.sarsa_train(
+    outcomes, cycles, curve, episodes, converged = ks.sarsa_train(
         rules.to_array(), *keeper.kernel_args(), keeper.weights, params.to_array(),
         c.max_episodes, c.window, float(c.tolerance), c.patience, c.min_episodes,
         *generators(seed))
     seconds = time.perf_counter() - start
-    return keeper, Training(int(episodes), bool(converged), curve, outcomes, seconds)
+    return keeper, Training(int(episodes), bool(converged), curve, outcomes, cycles, seconds)
 
 
 def evaluate(keeper, episodes=50, seed=0, rules=TrialRules(), learn=False, epsilon=0.0):

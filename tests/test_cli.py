@@ -74,7 +74,8 @@ def test_train_then_simulate_sarsa(tmp_path):
                     "--json")
     assert run.returncode == 0, run.stderr
     summary = json.loads(run.stdout)
-    for key in ("episodes", "converged", "final_success_rate", "curve", "seconds"):
+    for key in ("episodes", "converged", "final_success_rate", "curve", "cycles", "seconds",
+                "cycles_per_second"):
         assert key in summary
     assert summary["episodes"] == 40 and len(summary["curve"]) == 4
     assert weights.exists()

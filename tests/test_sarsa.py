@@ -119,6 +119,21 @@ def test_training_runs_and_reproduces(representation, tmp_path):
     assert not np.array_equal(loaded.weights, before)
 
 
+def test_training_reports_the_length_of_each_of_its_trials():
+    params = SarsaParams()
+    _, training = train(seed=3, params=params,
+                        convergence=Convergence(max_episodes=40, min_episodes=40))
+    # the same trials: a fresh keeper learning from the same seed with the training's epsilon
+    replay = evaluate(SarsaKeeper(params=params), episodes=training.episodes, seed=3,
+                      learn=True, epsilon=params.epsilon)
+    np.testing.assert_array_equal(training.outcomes, replay.outcomes)
+    np.testing.assert_array_equal(training.cycles, replay.cycles)
+    assert training.cycles.size == 40 and training.cycles.min() >= 1
+    summary = training.summary()
+    assert summary["cycles"] == int(training.cycles.sum())
+    assert summary["cycles_per_second"] == training.cycles.sum() / training.seconds
+
+
 def test_unconverged_training_says_so():
     _, training = train(seed=0, convergence=Convergence(max_episodes=30, min_episodes=30))
     assert training.episodes == 30 and not training.converged
