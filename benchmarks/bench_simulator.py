@@ -61,8 +61,9 @@ DEFAULT = "both agents' world models (default)"
 def fidelity_costs(episodes, rounds):
     """cycles/s of the random and Agent2D keepers under each optional fidelity feature, and
     its ratio to the default rules, in one run (the best of ``rounds`` alternating rounds).
-    The keeper that stands still (``noop``) gives the attacker's cost alone: with the full
-    state, its decisions, the physics and the referee and nothing else."""
+    The keeper that stands still (``noop``) decides nothing, so its rows are the attacker's
+    cost alone under each option (with the full state: its decisions, the physics and the
+    referee, nothing else)."""
     from keeperlab import TrialRules, simulate
 
     costs = {}

@@ -70,7 +70,7 @@ def main():
     print(f"study of {r['experiments']} x {r['episodes']} x five strategies: {r['seconds']:.1f} s")
     print(f"  trainings: {r['training_episodes']:,} episodes, {r['training_cycles']:,} cycles in "
           f"{r['training_seconds']:.1f} s ({r['training_cycles_per_second']:,.0f} cycles/s)")
-    print(f"  evaluations: {r['evaluation_cycles']:,} cycles in "
+    print(f"  evaluations (the study's other time): {r['evaluation_cycles']:,} cycles in "
           f"{r['seconds'] - r['training_seconds']:.1f} s "
           f"({r['evaluation_cycles_per_second']:,.0f} cycles/s)")
     print(f"at the targets' rates (training {SARSA_TARGET:,}, evaluations {CYCLE_TARGET:,} "
