@@ -22,7 +22,7 @@ from .convergence import Convergence
 from .kernels import sarsa as ks
 from .kernels.referee import OUTCOME_NAMES
 from .rules import TrialRules
-from .simulator import Simulation, generators
+from .simulator import Simulation, cycles_per_second, generators
 from .tilecoding import TileCoder
 
 TRACE_KINDS = {"replacing": ks.REPLACING, "accumulating": ks.ACCUMULATING}
@@ -189,7 +189,7 @@ class Training:
 
     @property
     def cycles_per_second(self):
-        return float(self.cycles.sum() / self.seconds) if self.seconds > 0 else float("inf")
+        return cycles_per_second(self.cycles, self.seconds)
 
     @property
     def final_success_rate(self):

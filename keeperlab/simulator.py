@@ -86,6 +86,12 @@ def _keeper_policy(keeper):
     return KEEPERS[keeper]
 
 
+def cycles_per_second(cycles, seconds):
+    """The cycles of trials whose lengths are ``cycles``, played in ``seconds`` of wall time,
+    per second (infinite for no time)."""
+    return float(cycles.sum() / seconds) if seconds > 0 else float("inf")
+
+
 @dataclass(frozen=True)
 class Simulation:
     """Trials of one keeper: outcome codes and lengths (cycles) per trial, in order."""
@@ -111,7 +117,7 @@ class Simulation:
 
     @property
     def cycles_per_second(self):
-        return float(self.cycles.sum() / self.seconds) if self.seconds > 0 else float("inf")
+        return cycles_per_second(self.cycles, self.seconds)
 
     def summary(self):
         """The numbers ``keeperlab simulate --json`` prints."""
