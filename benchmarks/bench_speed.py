@@ -37,7 +37,8 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 
 # a Sarsa training at the paper's settings until convergence, by train()'s own kernel call
-# (for the trials' lengths, which train() does not return): (cycles/s, episodes)
+# (train() returns the trials' lengths only since c246794; a baseline may be older):
+# (cycles/s, episodes)
 SARSA_TRAINING = r"""
 import time
 from keeperlab import Convergence
@@ -183,15 +184,11 @@ def measure(versions, episodes, study_experiments, rounds):
 
 def interval(ratios):
     """The geometric mean of paired ratios and its 95 % interval (Student's t on the logs)."""
-    from scipy import stats
+    from keeperlab.ablation import mean_ci
 
-    logs = [math.log(r) for r in ratios]
-    n = len(logs)
-    mean = sum(logs) / n
-    sd = math.sqrt(sum((x - mean) ** 2 for x in logs) / (n - 1))
-    half = stats.t.ppf(0.975, n - 1) * sd / math.sqrt(n)
-    return {"ratio": math.exp(mean), "low": math.exp(mean - half), "high": math.exp(mean + half),
-            "pairs": n}
+    mean, low, high = mean_ci([math.log(r) for r in ratios])
+    return {"ratio": math.exp(mean), "low": math.exp(low), "high": math.exp(high),
+            "pairs": len(ratios)}
 
 
 def paired(current, baseline, episodes, pairs):

@@ -33,6 +33,7 @@ def budget(experiments, episodes):
     result = run_study(StudySettings(strategies=STRATEGIES, experiments=experiments,
                                      episodes=episodes))
     seconds = time.perf_counter() - start
+    evaluation_seconds = seconds - result.training_seconds  # the study's other time
     training_cycles = int(sum(t.cycles.sum() for _, t in result.trained))
     table = result.table
     evaluation_cycles = int(round(float((table.mean_cycles * table.episodes).sum())))
@@ -46,8 +47,9 @@ def budget(experiments, episodes):
         "evaluation_cycles": evaluation_cycles,
         "seconds": seconds,
         "training_seconds": result.training_seconds,
+        "evaluation_seconds": evaluation_seconds,
         "training_cycles_per_second": training_cycles / result.training_seconds,
-        "evaluation_cycles_per_second": evaluation_cycles / (seconds - result.training_seconds),
+        "evaluation_cycles_per_second": evaluation_cycles / evaluation_seconds,
         "seconds_at_the_rate_targets": at_targets,
         "training_rate_for_the_study_target": training_cycles / left if left > 0 else None,
     }
@@ -71,7 +73,7 @@ def main():
     print(f"  trainings: {r['training_episodes']:,} episodes, {r['training_cycles']:,} cycles in "
           f"{r['training_seconds']:.1f} s ({r['training_cycles_per_second']:,.0f} cycles/s)")
     print(f"  evaluations (the study's other time): {r['evaluation_cycles']:,} cycles in "
-          f"{r['seconds'] - r['training_seconds']:.1f} s "
+          f"{r['evaluation_seconds']:.1f} s "
           f"({r['evaluation_cycles_per_second']:,.0f} cycles/s)")
     print(f"at the targets' rates (training {SARSA_TARGET:,}, evaluations {CYCLE_TARGET:,} "
           f"cycles/s): {r['seconds_at_the_rate_targets']:.2f} s against the study's "
